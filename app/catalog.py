@@ -1,0 +1,59 @@
+"""Vehicle files: the bundled catalogue under vehicles/ and files given by path.
+
+`load_vehicle("shotput")` finds vehicles/shotput.yaml; `load_vehicle("my/rocket.yaml")` reads a path.
+WINDCOMP_VEHICLES_DIR points to another catalogue folder.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from app.core.vehicle import Vehicle, parse_vehicle
+from app.errors import VehicleError
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def vehicles_dir() -> Path:
+    return Path(os.environ.get("WINDCOMP_VEHICLES_DIR", REPO_ROOT / "vehicles"))
+
+
+def bundled_names() -> list[str]:
+    """Names of the bundled vehicles (file stems under the catalogue folder)."""
+    folder = vehicles_dir()
+    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+
+
+def read_vehicle_text(text: str, source: str = "vehicle") -> Vehicle:
+    """Parse YAML or JSON text into a validated vehicle."""
+    try:
+        data: Any = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise VehicleError(source, f"unreadable YAML{where}", "a YAML or JSON vehicle file") from None
+    return parse_vehicle(data)
+
+
+def load_vehicle(name_or_path: str | Path) -> Vehicle:
+    """A bundled vehicle by name, or a vehicle file by path."""
+    path = Path(name_or_path)
+    if not path.suffix and not path.exists():
+        path = vehicles_dir() / f"{name_or_path}.yaml"
+        if not path.exists():
+            names = ", ".join(bundled_names()) or "none installed"
+            raise VehicleError("vehicle", str(name_or_path),
+                               f"a bundled vehicle ({names}) or a path to a vehicle file")
+    if not path.is_file():
+        raise VehicleError("vehicle", str(name_or_path), "an existing vehicle file")
+    return read_vehicle_text(path.read_text(), source=str(path))
+
+
+def dump_vehicle(vehicle: Vehicle) -> str:
+    """The vehicle as YAML (SI)."""
+    return yaml.safe_dump(json.loads(vehicle.model_dump_json()), sort_keys=False, width=100)

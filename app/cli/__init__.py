@@ -1,0 +1,19 @@
+"""The `windcomp` command line. Each command group lives in its own module and registers here."""
+
+from __future__ import annotations
+
+import typer
+
+cli = typer.Typer(name="windcomp", help="Wind compensation for launching unguided rockets.",
+                  no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
+
+
+@cli.callback()
+def _root() -> None:
+    """Wind compensation for launching unguided rockets (NASA TN D-645 and beyond)."""
+
+
+def main() -> None:
+    from app.cli import simulate  # noqa: F401  (registers its commands)
+
+    cli()

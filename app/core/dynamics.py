@@ -1,0 +1,224 @@
+"""Equations of motion of a rigid, roll-symmetric rocket: rail phase, then six degrees of freedom.
+
+State y (13,), Earth frame flat and non-rotating, x north, y east, z down, origin at the launcher's
+foot: position (0:3) m, velocity (3:6) m/s, attitude quaternion body-to-Earth (6:10, scalar first),
+body rates p, q, r (10:13) rad/s. Body x points to the nose.
+
+Forces: thrust along the body axis; axial force -q S C_A along it; normal force q S C_N in the plane
+of the body axis and the air-relative velocity, opposing the cross flow and acting at x_cp; gravity.
+Moments: the normal force about the centre of gravity; aerodynamic damping
+q S l (l / 2V) (C_mq + C_m_etadot) on the transverse rates (C_m_etadot joins C_mq because in the
+rocket's near-rectilinear flight the incidence rate equals the transverse body rate, the usual
+reduction that needs no implicit derivative); jet damping -c_jet * rate. The mass and inertia change
+only through the tables: the d(I)/dt omega term is left to the jet-damping coefficient, as is usual.
+
+On the rail the rocket slides along the launcher's axis without rotating; the rail reacts every
+force normal to it, and the rocket cannot slide back down before it moves.
+
+Time tables are looked up in an interval index chosen by the integrator (`it`), so that a stage
+change or a burnout is never straddled by a step: the integrator stops at every table node.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.core._jit import jit
+from app.core.atmosphere import AtmosphereTable, air_state
+from app.core.vehicle import PackedVehicle
+from app.core.wind import wind_at
+
+FLAG_MACH_ABOVE_TABLE = 1
+FLAG_TIME_BEYOND_TABLES = 2
+EARTH_RADIUS_M = 6_371_000.0
+G0 = 9.80665
+N_STATE = 13
+N_DIAG = 3  # Mach, total incidence (rad), dynamic pressure (Pa)
+
+
+@jit
+def time_interval(times: np.ndarray, t: float) -> int:
+    """Index i of the table interval [times[i], times[i+1]) that holds t (len-1 past the end)."""
+    return np.searchsorted(times, t, side="right") - 1
+
+
+@jit
+def _lerp_time(times: np.ndarray, values: np.ndarray, it: int, t: float) -> float:
+    n = times.shape[0]
+    if it >= n - 1:
+        return values[n - 1]
+    if it < 0:
+        return values[0]
+    dt = times[it + 1] - times[it]
+    if dt <= 0.0:
+        return values[it + 1]
+    return values[it] + (t - times[it]) / dt * (values[it + 1] - values[it])
+
+
+@jit
+def _aero(veh: PackedVehicle, mach: float, eta: float, out: np.ndarray) -> int:
+    """Bilinear lookup of C_N, C_A, x_cp over Mach x incidence, and the damping sum over Mach."""
+    flag = 0
+    m = veh.mach
+    nm = m.shape[0]
+    if mach >= m[nm - 1]:
+        i = nm - 2
+        wm = 1.0
+        if mach > m[nm - 1]:
+            flag = FLAG_MACH_ABOVE_TABLE
+    else:
+        i = np.searchsorted(m, mach, side="right") - 1
+        wm = (mach - m[i]) / (m[i + 1] - m[i])
+    e = veh.incidence_rad
+    ne = e.shape[0]
+    if eta >= e[ne - 1]:
+        j = ne - 2
+        we = 1.0
+    else:
+        j = np.searchsorted(e, eta, side="right") - 1
+        we = (eta - e[j]) / (e[j + 1] - e[j])
+    for k in range(3):
+        tab = veh.c_n if k == 0 else (veh.c_a if k == 1 else veh.x_cp_m)
+        lo = tab[i, j] + we * (tab[i, j + 1] - tab[i, j])
+        hi = tab[i + 1, j] + we * (tab[i + 1, j + 1] - tab[i + 1, j])
+        out[k] = lo + wm * (hi - lo)
+    out[3] = veh.c_damp[i] + wm * (veh.c_damp[i + 1] - veh.c_damp[i])
+    return flag
+
+
+@jit
+def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehicle,
+               atm: AtmosphereTable, w_alt: np.ndarray, w_north: np.ndarray, w_east: np.ndarray,
+               w_count: int, dydt: np.ndarray, diag: np.ndarray, scratch: np.ndarray) -> int:
+    """dy/dt at (t, y). Fills diag with Mach, incidence (rad), dynamic pressure. Returns flags."""
+    flags = 0
+    if it >= veh.time_s.shape[0] - 1 and t > veh.time_s[veh.time_s.shape[0] - 1]:
+        flags |= FLAG_TIME_BEYOND_TABLES
+    mass = _lerp_time(veh.time_s, veh.mass_kg, it, t)
+    thrust = _lerp_time(veh.time_s, veh.thrust_n, it, t)
+    altitude = -y[2]
+    flags |= air_state(atm, altitude, scratch)
+    rho = scratch[2]
+    sound = scratch[3]
+    flags |= wind_at(w_alt, w_north, w_east, w_count, altitude, scratch[4:6])
+
+    q0, q1, q2, q3 = y[6], y[7], y[8], y[9]
+    norm2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
+    s = 2.0 / norm2
+    c00 = 1.0 - s * (q2 * q2 + q3 * q3)
+    c01 = s * (q1 * q2 - q0 * q3)
+    c02 = s * (q1 * q3 + q0 * q2)
+    c10 = s * (q1 * q2 + q0 * q3)
+    c11 = 1.0 - s * (q1 * q1 + q3 * q3)
+    c12 = s * (q2 * q3 - q0 * q1)
+    c20 = s * (q1 * q3 - q0 * q2)
+    c21 = s * (q2 * q3 + q0 * q1)
+    c22 = 1.0 - s * (q1 * q1 + q2 * q2)
+
+    van = y[3] - scratch[4]
+    vae = y[4] - scratch[5]
+    vad = y[5]
+    # air-relative velocity in body axes (transpose of body-to-Earth)
+    ub = c00 * van + c10 * vae + c20 * vad
+    vb = c01 * van + c11 * vae + c21 * vad
+    wb = c02 * van + c12 * vae + c22 * vad
+    speed_air = math.sqrt(ub * ub + vb * vb + wb * wb)
+    cross = math.sqrt(vb * vb + wb * wb)
+    eta = math.atan2(cross, ub)  # 0..pi, well conditioned near 0 and 180 deg
+    mach = speed_air / sound
+    qbar = 0.5 * rho * speed_air * speed_air
+    flags |= _aero(veh, mach, eta, scratch[6:10])
+    c_n, c_a, x_cp, c_damp = scratch[6], scratch[7], scratch[8], scratch[9]
+    area = veh.reference_area_m2
+
+    fx = thrust - qbar * area * c_a
+    fy = 0.0
+    fz = 0.0
+    if cross > 1e-12:
+        normal = qbar * area * c_n
+        fy = -normal * vb / cross
+        fz = -normal * wb / cross
+
+    if veh.inverse_square_gravity:
+        ratio = EARTH_RADIUS_M / (EARTH_RADIUS_M + altitude)
+        g = G0 * ratio * ratio
+    else:
+        g = G0
+    an = (c00 * fx + c01 * fy + c02 * fz) / mass
+    ae = (c10 * fx + c11 * fy + c12 * fz) / mass
+    ad = (c20 * fx + c21 * fy + c22 * fz) / mass + g
+
+    diag[0] = mach
+    diag[1] = eta
+    diag[2] = qbar
+    dydt[0] = y[3]
+    dydt[1] = y[4]
+    dydt[2] = y[5]
+    if on_rail:
+        along = c00 * an + c10 * ae + c20 * ad
+        speed_along = c00 * y[3] + c10 * y[4] + c20 * y[5]
+        if along < 0.0 and speed_along <= 0.0:
+            along = 0.0  # resting on the launcher until the thrust lifts it
+        dydt[3] = along * c00
+        dydt[4] = along * c10
+        dydt[5] = along * c20
+        for k in range(6, 13):
+            dydt[k] = 0.0
+        return flags
+
+    dydt[3] = an
+    dydt[4] = ae
+    dydt[5] = ad
+    p, q, r = y[10], y[11], y[12]
+    dydt[6] = 0.5 * (-q1 * p - q2 * q - q3 * r)
+    dydt[7] = 0.5 * (q0 * p + q2 * r - q3 * q)
+    dydt[8] = 0.5 * (q0 * q - q1 * r + q3 * p)
+    dydt[9] = 0.5 * (q0 * r + q1 * q - q2 * p)
+
+    cg = _lerp_time(veh.time_s, veh.cg_m, it, t)
+    ixx = _lerp_time(veh.time_s, veh.roll_inertia, it, t)
+    iyy = _lerp_time(veh.time_s, veh.pitch_inertia, it, t)
+    jet = _lerp_time(veh.time_s, veh.jet_damping, it, t)
+    arm = x_cp - cg  # positive (restoring) when the centre of pressure is aft of the cg
+    length = veh.reference_length_m
+    # q S l (l / 2V) C = rho V S l^2 C / 4: no division by a vanishing airspeed
+    damping = 0.25 * rho * speed_air * area * length * length * c_damp - jet
+    m_y = arm * fz + damping * q
+    m_z = -arm * fy + damping * r
+    dydt[10] = 0.0  # roll-symmetric: no roll moment, and Iyy = Izz removes the coupling
+    dydt[11] = (m_y - (ixx - iyy) * r * p) / iyy
+    dydt[12] = (m_z - (iyy - ixx) * p * q) / iyy
+    return flags
+
+
+def initial_state(elevation_rad: float, azimuth_rad: float, cg_height_m: float) -> np.ndarray:
+    """State on the launcher: at rest, the body axis along the rail (yaw = azimuth, pitch = elev)."""
+    y = np.zeros(N_STATE)
+    _fill_initial(elevation_rad, azimuth_rad, cg_height_m, y)
+    return y
+
+
+@jit
+def _fill_initial(elevation_rad: float, azimuth_rad: float, cg_height_m: float,
+                  y: np.ndarray) -> None:
+    for k in range(N_STATE):
+        y[k] = 0.0
+    y[2] = -cg_height_m
+    ch, sh = math.cos(0.5 * elevation_rad), math.sin(0.5 * elevation_rad)
+    cz, sz = math.cos(0.5 * azimuth_rad), math.sin(0.5 * azimuth_rad)
+    y[6] = ch * cz
+    y[7] = -sh * sz
+    y[8] = sh * cz
+    y[9] = ch * sz
+
+
+@jit
+def rail_axis(y: np.ndarray, out: np.ndarray) -> None:
+    """The body axis (first column of body-to-Earth) of a state: the rail direction on the rail."""
+    q0, q1, q2, q3 = y[6], y[7], y[8], y[9]
+    s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    out[0] = 1.0 - s * (q2 * q2 + q3 * q3)
+    out[1] = s * (q1 * q2 + q0 * q3)
+    out[2] = s * (q1 * q3 - q0 * q2)

@@ -1,0 +1,219 @@
+"""simulate(): fly a batch of trajectories and return the note's quantities as arrays.
+
+    result = simulate(vehicle, elevation_deg=[78, 80], azimuth_deg=90, winds=[calm, gust],
+                      times_s=[25.0])
+    result.gamma_p_deg[:, -1]      # (n,) pitch flight-path angle at t = 25 s
+
+Shapes: n trajectories, K output times. Inputs broadcast: one elevation, azimuth or wind serves
+every trajectory.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.core import angles
+from app.core.atmosphere import FLAG_ABOVE_ATMOSPHERE, AtmosphereTable, standard_atmosphere
+from app.core.dynamics import FLAG_MACH_ABOVE_TABLE, FLAG_TIME_BEYOND_TABLES, N_DIAG, N_STATE
+from app.core.integrate import FLAG_RAIL_STUCK, N_INFO, fly_batch
+from app.core.reference import fly_one_reference
+from app.core.units import FT
+from app.core.vehicle import Vehicle
+from app.core.wind import FLAG_ABOVE_WIND_PROFILE, WindBatch, WindProfile
+from app.errors import InputError
+
+STATUS_TEXT = {0: "finished", 1: "hit the ground before the last requested time",
+               2: "the integrator's step limit was reached", 3: "never left the launcher rail",
+               4: "the solution became non-finite"}
+FLAG_TEXT = {
+    FLAG_MACH_ABOVE_TABLE: "Mach number above the aerodynamic tables: the last Mach column was held",
+    FLAG_TIME_BEYOND_TABLES: "flight time beyond the mass and thrust tables: the last row was held",
+    FLAG_ABOVE_ATMOSPHERE: "altitude above the atmosphere model's top: its top values were held",
+    FLAG_ABOVE_WIND_PROFILE: "altitude above the wind profile's top: its top wind was held",
+    FLAG_RAIL_STUCK: "the rocket did not leave the launcher rail",
+}
+
+
+@dataclass(frozen=True)
+class IntegratorSettings:
+    """Fast-integrator settings. rtol 1e-8 meets the 0.01 deg agreement with the reference."""
+
+    rtol: float = 1e-8
+    max_step_s: float = 0.25
+    max_steps: int = 500_000
+
+
+@dataclass(frozen=True)
+class FlightResult:
+    """Trajectories at the requested times. Arrays are (n, K) unless stated."""
+
+    time_s: np.ndarray  # (K,)
+    elevation_deg: np.ndarray  # (n,)
+    azimuth_deg: np.ndarray  # (n,)
+    state: np.ndarray  # (n, K, 13)
+    diag: np.ndarray  # (n, K, 3)
+    info: np.ndarray  # (n, 6)
+    integrator: str = "fast"
+    _cache: dict[str, np.ndarray] = field(default_factory=dict, repr=False, compare=False)
+
+    def __len__(self) -> int:
+        return int(self.elevation_deg.size)
+
+    @property
+    def position_m(self) -> np.ndarray:
+        """(n, K, 3) north, east, down from the launcher's foot."""
+        return self.state[..., 0:3]
+
+    @property
+    def velocity_m_s(self) -> np.ndarray:
+        """(n, K, 3) ground-relative velocity north, east, down."""
+        return self.state[..., 3:6]
+
+    @property
+    def altitude_m(self) -> np.ndarray:
+        return -self.state[..., 2]
+
+    @property
+    def altitude_ft(self) -> np.ndarray:
+        return self.altitude_m / FT
+
+    @property
+    def speed_m_s(self) -> np.ndarray:
+        return np.linalg.norm(self.velocity_m_s, axis=-1)
+
+    @property
+    def mach(self) -> np.ndarray:
+        return self.diag[..., 0]
+
+    @property
+    def incidence_deg(self) -> np.ndarray:
+        return np.degrees(self.diag[..., 1])
+
+    @property
+    def gamma_p_deg(self) -> np.ndarray:
+        return angles.gamma_p_deg(self.velocity_m_s, self.azimuth_deg[:, None])
+
+    @property
+    def gamma_y_deg(self) -> np.ndarray:
+        return angles.gamma_y_deg(self.velocity_m_s, self.azimuth_deg[:, None])
+
+    @property
+    def gamma_y_prime_deg(self) -> np.ndarray:
+        return angles.gamma_y_prime_deg(self.velocity_m_s, self.azimuth_deg[:, None])
+
+    @property
+    def track_azimuth_deg(self) -> np.ndarray:
+        return angles.track_azimuth_deg(self.velocity_m_s)
+
+    @property
+    def status(self) -> np.ndarray:
+        """(n,) 0 finished; see STATUS_TEXT."""
+        return self.info[:, 0].astype(int)
+
+    @property
+    def ok(self) -> np.ndarray:
+        return self.status == 0
+
+    @property
+    def max_incidence_deg(self) -> np.ndarray:
+        """(n,) largest total incidence of the free flight (after the rail)."""
+        return np.degrees(self.info[:, 2])
+
+    @property
+    def rail_exit_time_s(self) -> np.ndarray:
+        return self.info[:, 3]
+
+    @property
+    def rail_exit_speed_m_s(self) -> np.ndarray:
+        return self.info[:, 4]
+
+    @property
+    def steps(self) -> np.ndarray:
+        return self.info[:, 5].astype(int)
+
+    def warnings(self, i: int = 0) -> list[str]:
+        """Readable warnings of trajectory i: abnormal end and every table clamp."""
+        out = []
+        if self.status[i] != 0:
+            out.append(STATUS_TEXT.get(int(self.status[i]), f"status {self.status[i]}"))
+        flags = int(self.info[i, 1])
+        out += [text for bit, text in FLAG_TEXT.items() if flags & bit]
+        return out
+
+
+def history_times(t_end_s: float, step_s: float = 0.1) -> np.ndarray:
+    """Output times 0, step, 2 step, ..., t_end (t_end included)."""
+    times = np.arange(0.0, t_end_s, step_s)
+    return np.append(times, t_end_s)
+
+
+def _as_batch(winds: WindProfile | Sequence[WindProfile] | WindBatch | None, n: int) -> WindBatch:
+    if isinstance(winds, WindBatch):
+        batch = winds
+    elif winds is None:
+        batch = WindBatch([WindProfile.calm()])
+    elif isinstance(winds, WindProfile):
+        batch = WindBatch([winds])
+    else:
+        batch = WindBatch(list(winds))
+    if len(batch) == n:
+        return batch
+    if len(batch) == 1:
+        idx = np.zeros(n, dtype=int)
+        out = WindBatch.__new__(WindBatch)
+        out.altitude_m = batch.altitude_m[idx]
+        out.north_m_s = batch.north_m_s[idx]
+        out.east_m_s = batch.east_m_s[idx]
+        out.count = batch.count[idx]
+        out.reaches_top = batch.reaches_top[idx]
+        return out
+    raise InputError("winds", f"{len(batch)} profiles", f"1 or {n} profiles, one per trajectory")
+
+
+def simulate(vehicle: Vehicle, elevation_deg: float | Sequence[float] | np.ndarray,
+             azimuth_deg: float | Sequence[float] | np.ndarray,
+             winds: WindProfile | Sequence[WindProfile] | WindBatch | None = None, *,
+             times_s: float | Sequence[float] | np.ndarray, integrator: str = "fast",
+             atmosphere: AtmosphereTable | None = None,
+             settings: IntegratorSettings | None = None) -> FlightResult:
+    """Fly n trajectories that differ in launcher setting and wind; outputs at times_s (K,)."""
+    elevation = np.atleast_1d(np.asarray(elevation_deg, dtype=float))
+    azimuth = np.atleast_1d(np.asarray(azimuth_deg, dtype=float))
+    n_wind = len(winds) if isinstance(winds, (list, tuple, WindBatch)) else 1
+    n = max(elevation.size, azimuth.size, n_wind)
+    for name, arr in (("elevation_deg", elevation), ("azimuth_deg", azimuth)):
+        if arr.size not in (1, n):
+            raise InputError(name, f"{arr.size} values", f"1 or {n} values, one per trajectory")
+        if not np.all(np.isfinite(arr)):
+            raise InputError(name, arr.tolist(), "finite angles in degrees")
+    bad = np.flatnonzero((elevation <= 0) | (elevation > 90))
+    if bad.size:
+        raise InputError("elevation_deg", float(elevation[bad[0]]), "above 0 and at most 90 deg")
+    elevation = np.broadcast_to(elevation, (n,)).copy()
+    azimuth = np.broadcast_to(azimuth, (n,)).copy()
+    times = np.atleast_1d(np.asarray(times_s, dtype=float))
+    if times.size == 0 or np.any(np.diff(times) <= 0) or times[0] < 0 or not np.all(
+            np.isfinite(times)):
+        raise InputError("times_s", times.tolist(), "increasing output times of 0 s or more")
+    batch = _as_batch(winds, n)
+    atm = atmosphere or standard_atmosphere(vehicle.launcher_msl)
+    veh = vehicle.packed()
+    state = np.empty((n, times.size, N_STATE))
+    diag = np.empty((n, times.size, N_DIAG))
+    info = np.empty((n, N_INFO))
+    el_rad, az_rad = np.radians(elevation), np.radians(azimuth)
+    if integrator == "fast":
+        s = settings or IntegratorSettings()
+        fly_batch(veh, atm, el_rad, az_rad, batch.altitude_m, batch.north_m_s, batch.east_m_s,
+                  batch.count, times, s.rtol, s.max_step_s, s.max_steps, state, diag, info)
+    elif integrator == "reference":
+        for i in range(n):
+            fly_one_reference(veh, atm, el_rad[i], az_rad[i], batch.altitude_m[i],
+                              batch.north_m_s[i], batch.east_m_s[i], int(batch.count[i]), times,
+                              state[i], diag[i], info[i])
+    else:
+        raise InputError("integrator", integrator, "'fast' or 'reference'")
+    return FlightResult(times, elevation, azimuth, state, diag, info, integrator)

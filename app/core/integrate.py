@@ -1,0 +1,239 @@
+"""Integrators behind one interface: the fast compiled one and the scipy reference.
+
+`fly_batch` (compiled, parallel over trajectories) integrates each flight with an adaptive
+Dormand-Prince 5(4) pair. It stops exactly at every breakpoint (table nodes: ignitions, burnouts,
+stage changes; and every requested output time such as t_e), so no step straddles a jump in the
+tables, and it locates the rail exit by a secant iteration on the step length, so free flight
+starts exactly at the end of the rail. `fly_reference` integrates the same derivative with scipy's
+DOP853 at rtol 1e-10, segment by segment between the same breakpoints and with a terminal event at
+the rail exit: it is the yardstick the tests hold the fast integrator to.
+
+Both fill the same arrays:
+  out_state (n, K, 13) state at the K output times (NaN after an abnormal end)
+  out_diag  (n, K, 3)  Mach, incidence (rad), dynamic pressure (Pa) at those times
+  info      (n, 6)     status, warning flags, max free-flight incidence (rad), rail exit time (s),
+                       rail exit speed (m/s), accepted steps
+Status: 0 finished, 1 hit the ground, 2 step limit reached, 3 never left the rail, 4 non-finite.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.core._jit import jit, prange
+from app.core.atmosphere import AtmosphereTable
+from app.core.dynamics import N_DIAG, N_STATE, _fill_initial, derivative, rail_axis, time_interval
+from app.core.vehicle import PackedVehicle
+
+STATUS_OK, STATUS_GROUND, STATUS_STEPS, STATUS_RAIL, STATUS_NONFINITE = 0, 1, 2, 3, 4
+FLAG_RAIL_STUCK = 16
+N_INFO = 6
+
+# Dormand-Prince 5(4) tableau
+_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_A = np.array([
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+    [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+    [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+    [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+    [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+])
+_B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
+_E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
+
+# absolute error scales per state component (m, m/s, -, rad/s), multiplied by rtol
+_ATOL_SCALE = np.array([10.0, 10.0, 10.0, 1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])
+
+
+@jit
+def _rk_step(t: float, y: np.ndarray, h: float, k: np.ndarray, on_rail: bool, it: int,
+             veh: PackedVehicle, atm: AtmosphereTable, w_alt: np.ndarray, w_n: np.ndarray,
+             w_e: np.ndarray, w_count: int, y_new: np.ndarray, tmp: np.ndarray,
+             diag: np.ndarray, scratch: np.ndarray) -> int:
+    """One Dormand-Prince step from (t, y) with k[0] = f(t, y) given; k[6] = f(t + h, y_new)."""
+    flags = 0
+    for s in range(1, 7):
+        for j in range(N_STATE):
+            acc = y[j]
+            for m in range(s):
+                acc += h * _A[s, m] * k[m, j]
+            tmp[j] = acc
+        flags |= derivative(t + _C[s] * h, tmp, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
+                            k[s], diag, scratch)
+    for j in range(N_STATE):
+        y_new[j] = tmp[j]  # stage 7 is evaluated at the 5th-order solution (FSAL)
+    return flags
+
+
+@jit
+def _error_norm(y: np.ndarray, y_new: np.ndarray, k: np.ndarray, h: float, rtol: float) -> float:
+    total = 0.0
+    for j in range(N_STATE):
+        err = 0.0
+        for s in range(7):
+            err += _E[s] * k[s, j]
+        scale = rtol * (_ATOL_SCALE[j] + max(abs(y[j]), abs(y_new[j])))
+        total += (h * err / scale) ** 2
+    return math.sqrt(total / N_STATE)
+
+
+@jit
+def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azimuth_rad: float,
+            w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray, w_count: int,
+            out_times: np.ndarray, rtol: float, h_max: float, max_steps: int,
+            out_state: np.ndarray, out_diag: np.ndarray, info: np.ndarray) -> None:
+    """Fly one trajectory to out_times[-1], filling its rows of the output arrays."""
+    y = np.empty(N_STATE)
+    y_new = np.empty(N_STATE)
+    tmp = np.empty(N_STATE)
+    k = np.empty((7, N_STATE))
+    diag = np.empty(N_DIAG)
+    scratch = np.empty(10)
+    axis = np.empty(3)
+    _fill_initial(elevation_rad, azimuth_rad, veh.cg_height_m, y)
+    rail_axis(y, axis)
+    start = y[0:3].copy()
+    out_state[:, :] = np.nan
+    out_diag[:, :] = np.nan
+    status = STATUS_OK
+    flags = 0
+    max_eta = 0.0
+    rail_exit_t = np.nan
+    rail_exit_v = np.nan
+    on_rail = veh.rail_length_m > 0.0
+    if not on_rail:
+        rail_exit_t = 0.0
+        rail_exit_v = 0.0
+    steps = 0
+    t = 0.0
+    h = 1e-3
+    n_out = out_times.shape[0]
+    t_end = out_times[n_out - 1]
+    bp = veh.breakpoints_s
+    i_bp = 0
+    i_out = 0
+    while i_out < n_out and out_times[i_out] <= 0.0:  # outputs at t = 0
+        derivative(0.0, y, on_rail, 0, veh, atm, w_alt, w_n, w_e, w_count, k[0], diag, scratch)
+        out_state[i_out, :] = y
+        out_diag[i_out, :] = diag
+        i_out += 1
+    while status == STATUS_OK and i_out < n_out:
+        # the next stop: the earlier of the next table node and the next output time
+        while i_bp < bp.shape[0] and bp[i_bp] <= t:
+            i_bp += 1
+        t_stop = out_times[i_out]
+        if i_bp < bp.shape[0] and bp[i_bp] < t_stop:
+            t_stop = bp[i_bp]
+        it = time_interval(veh.time_s, t)
+        flags |= derivative(t, y, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count, k[0], diag,
+                            scratch)
+        while t < t_stop and status == STATUS_OK:
+            if steps >= max_steps:
+                status = STATUS_STEPS
+                break
+            last = False
+            if h >= t_stop - t:
+                h = t_stop - t
+                last = True
+            h = min(h, h_max)
+            step_flags = _rk_step(t, y, h, k, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
+                                  y_new, tmp, diag, scratch)
+            err = _error_norm(y, y_new, k, h, rtol)
+            if not math.isfinite(err):
+                if h < 1e-9:
+                    status = STATUS_NONFINITE
+                    break
+                h *= 0.1
+                continue
+            if err > 1.0:
+                h *= max(0.2, 0.9 * err ** -0.2)
+                continue
+            steps += 1
+            flags |= step_flags
+            exited = False
+            if on_rail:
+                travel = 0.0
+                for j in range(3):
+                    travel += (y_new[j] - start[j]) * axis[j]
+                if travel >= veh.rail_length_m:
+                    # secant on the step length for travel == rail length
+                    h_lo, s_lo = 0.0, 0.0
+                    for j in range(3):
+                        s_lo += (y[j] - start[j]) * axis[j]
+                    h_hi, s_hi = h, travel
+                    h_try = h
+                    for _ in range(40):
+                        h_try = h_lo + (veh.rail_length_m - s_lo) * (h_hi - h_lo) / (s_hi - s_lo)
+                        _rk_step(t, y, h_try, k, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
+                                 y_new, tmp, diag, scratch)
+                        s_try = 0.0
+                        for j in range(3):
+                            s_try += (y_new[j] - start[j]) * axis[j]
+                        miss = s_try - veh.rail_length_m
+                        if abs(miss) < 1e-10 * (1.0 + veh.rail_length_m):
+                            break
+                        if miss > 0:
+                            h_hi, s_hi = h_try, s_try
+                        else:
+                            h_lo, s_lo = h_try, s_try
+                    h = h_try
+                    last = t + h >= t_stop
+                    exited = True
+            t = t_stop if last else t + h
+            for j in range(N_STATE):
+                y[j] = y_new[j]
+            qn = math.sqrt(y[6] ** 2 + y[7] ** 2 + y[8] ** 2 + y[9] ** 2)
+            for j in range(6, 10):
+                y[j] /= qn
+            if exited:
+                on_rail = False
+                rail_exit_t = t
+                rail_exit_v = math.sqrt(y[3] ** 2 + y[4] ** 2 + y[5] ** 2)
+                flags |= derivative(t, y, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count, k[0],
+                                    diag, scratch)
+                h = min(h, 1e-3)
+            else:
+                for j in range(N_STATE):
+                    k[0, j] = k[6, j]
+                if err < 1e-10:
+                    h *= 5.0
+                else:
+                    h *= min(5.0, max(0.2, 0.9 * err ** -0.2))
+            if not on_rail:
+                max_eta = max(max_eta, diag[1])
+                if y[2] > 0.0:
+                    status = STATUS_GROUND
+        if status != STATUS_OK:
+            break
+        if t >= out_times[i_out]:
+            it_out = time_interval(veh.time_s, t)
+            derivative(t, y, on_rail, it_out, veh, atm, w_alt, w_n, w_e, w_count, tmp, diag,
+                       scratch)
+            out_state[i_out, :] = y
+            out_diag[i_out, :] = diag
+            i_out += 1
+    if status == STATUS_OK and on_rail and t_end > 0.0:
+        status = STATUS_RAIL
+        flags |= FLAG_RAIL_STUCK
+    info[0] = status
+    info[1] = flags
+    info[2] = max_eta
+    info[3] = rail_exit_t
+    info[4] = rail_exit_v
+    info[5] = steps
+
+
+@jit(parallel=True)
+def fly_batch(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
+              azimuth_rad: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
+              w_count: np.ndarray, out_times: np.ndarray, rtol: float, h_max: float,
+              max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
+              info: np.ndarray) -> None:
+    """Fly n trajectories in parallel (see the module docstring for the arrays)."""
+    for i in prange(elevation_rad.shape[0]):
+        fly_one(veh, atm, elevation_rad[i], azimuth_rad[i], w_alt[i], w_n[i], w_e[i], w_count[i],
+                out_times, rtol, h_max, max_steps, out_state[i], out_diag[i], info[i])

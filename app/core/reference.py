@@ -1,0 +1,105 @@
+"""The reference integrator: scipy's DOP853 at rtol 1e-10 on the same equations of motion.
+
+Slow and careful: each segment between breakpoints (table nodes and output times) is integrated
+separately, the rail phase ends at a terminal event where the travel equals the rail length, and
+the derivative is the very compiled function the fast integrator uses. Fills the same arrays as
+app.core.integrate.fly_one so that the two are interchangeable behind app.core.flight.simulate.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from app.core.atmosphere import AtmosphereTable
+from app.core.dynamics import (N_DIAG, N_STATE, derivative, initial_state, rail_axis,
+                               time_interval)
+from app.core.integrate import FLAG_RAIL_STUCK, STATUS_GROUND, STATUS_OK, STATUS_RAIL
+from app.core.vehicle import PackedVehicle
+
+REFERENCE_RTOL = 1e-10
+
+
+def fly_one_reference(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float,
+                      azimuth_rad: float, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
+                      w_count: int, out_times: np.ndarray, out_state: np.ndarray,
+                      out_diag: np.ndarray, info: np.ndarray, rtol: float = REFERENCE_RTOL) -> None:
+    """Fly one trajectory with DOP853 (same outputs as the fast kernel's fly_one)."""
+    y = initial_state(elevation_rad, azimuth_rad, veh.cg_height_m)
+    axis = np.empty(3)
+    rail_axis(y, axis)
+    start = y[:3].copy()
+    scratch = np.empty(10)
+    diag = np.empty(N_DIAG)
+    flags = 0
+    max_eta = 0.0
+    on_rail = veh.rail_length_m > 0.0
+    rail_exit = (np.nan, np.nan) if on_rail else (0.0, 0.0)
+    status = STATUS_OK
+    atol = rtol * np.array([10.0] * 3 + [1.0] * 3 + [1e-3] * 7)
+
+    def rhs(t: float, state: np.ndarray, rail: bool, it: int) -> np.ndarray:
+        nonlocal flags
+        out = np.empty(N_STATE)
+        flags |= derivative(t, state, rail, it, veh, atm, w_alt, w_n, w_e, w_count, out, diag,
+                            scratch)
+        return out
+
+    def evaluate(t: float, state: np.ndarray) -> np.ndarray:
+        rhs(t, state, on_rail, time_interval(veh.time_s, t))
+        return diag.copy()
+
+    out_state[:] = np.nan
+    out_diag[:] = np.nan
+    stops = np.union1d(veh.breakpoints_s, out_times)
+    stops = stops[(stops > 0) & (stops <= out_times[-1])]
+    t = 0.0
+    for i, t_out in enumerate(out_times):
+        if t_out <= 0.0:
+            out_state[i], out_diag[i] = y, evaluate(0.0, y)
+    for t_stop in stops:
+        it = time_interval(veh.time_s, t)
+        while t < t_stop and status == STATUS_OK:
+            events = []
+            if on_rail:
+                def rail_end(_t: float, s: np.ndarray, *_: object) -> float:
+                    return float(np.dot(s[:3] - start, axis)) - veh.rail_length_m
+                rail_end.terminal = True  # type: ignore[attr-defined]
+                rail_end.direction = 1.0  # type: ignore[attr-defined]
+                events.append(rail_end)
+            else:
+                def ground(_t: float, s: np.ndarray, *_: object) -> float:
+                    return float(-s[2])
+                ground.terminal = True  # type: ignore[attr-defined]
+                ground.direction = -1.0  # type: ignore[attr-defined]
+                events.append(ground)
+            sol = solve_ivp(rhs, (t, t_stop), y, method="DOP853", rtol=rtol, atol=atol,
+                            events=events, args=(on_rail, it), dense_output=False)
+            y = sol.y[:, -1].copy()
+            t = float(sol.t[-1])
+            if not on_rail:
+                # the largest incidence at the accepted steps (the fast kernel does the same)
+                for tk, yk in zip(sol.t, sol.y.T, strict=True):
+                    rhs(float(tk), yk, False, it)
+                    max_eta = max(max_eta, diag[1])
+            if sol.status == 1:
+                if on_rail:
+                    on_rail = False
+                    rail_exit = (t, float(np.linalg.norm(y[3:6])))
+                else:
+                    status = STATUS_GROUND
+            elif sol.status != 0:
+                raise RuntimeError(f"reference integrator failed: {sol.message}")
+        if status != STATUS_OK:
+            break
+        q = y[6:10]
+        y[6:10] = q / math.sqrt(float(np.dot(q, q)))
+        for i in np.flatnonzero(out_times == t_stop):
+            out_state[i], out_diag[i] = y, evaluate(t, y)
+    if status == STATUS_OK and on_rail and out_times[-1] > 0:
+        status = STATUS_RAIL
+        flags |= FLAG_RAIL_STUCK
+    info[:] = (status, flags, max_eta, rail_exit[0], rail_exit[1], 0)
+

@@ -1,0 +1,408 @@
+"""The vehicle description: validated, SI inside, and packed into arrays for the kernels.
+
+A vehicle file (YAML under vehicles/, or JSON over the API) declares its units:
+  units: SI  -> m, m^2, kg, kg m^2, N, N m s, m/s
+  units: US  -> ft, ft^2, slug, slug ft^2, lbf, lbf ft s, ft/s
+Times are seconds and angles degrees in both. `parse_vehicle` converts to SI, checks structure
+(pydantic) and physics (check_physical), and raises one VehicleError listing every problem with
+its field path, value and what is allowed.
+
+Conventions: the centre of gravity and the centre of pressure are distances from the nose, positive
+aft. Each stage's table describes the whole flying vehicle from the stage's ignition until the next
+stage's ignition, with times relative to its own ignition. Aerodynamic coefficients use the
+vehicle's reference area and length; C_N >= 0 is the normal force opposing the cross flow, C_A the
+axial force positive toward the tail, both tabulated over Mach (from 0) x total incidence (0..180).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Any, Literal, NamedTuple
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError
+
+from app.core.units import FT, LBF, SLUG
+from app.errors import VehicleError
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class StageTable(_Strict):
+    name: str = "stage"
+    ignition_time_s: float = 0.0
+    time_s: list[float]
+    mass: list[float]
+    cg_from_nose: list[float]
+    roll_inertia: list[float]
+    pitch_inertia: list[float]
+    thrust: list[float]
+    jet_damping: list[float] | None = None
+
+
+class AeroTables(_Strict):
+    mach: list[float]
+    incidence_deg: list[float]
+    normal_force: list[list[float]]  # C_N [mach][incidence]
+    axial_force: list[list[float]]  # C_A [mach][incidence]
+    center_of_pressure: list[list[float]]  # x_cp from the nose [mach][incidence]
+    pitch_damping: list[float]  # C_mq (= C_nr) per Mach, per radian of q l / (2 V)
+    pitch_damping_etadot: list[float] | None = None  # C_m_etadot per Mach
+
+
+class Launcher(_Strict):
+    rail_length: float
+    cg_height: float
+    elevation_limits_deg: tuple[float, float] = (0.0, 90.0)
+    azimuth_limits_deg: tuple[float, float] = (0.0, 360.0)
+
+
+class NominalLaunch(_Strict):
+    elevation_deg: float
+    azimuth_deg: float = 0.0
+
+
+class DesignProfile(_Strict):
+    altitude: list[float] = Field(default_factory=lambda: [0.0])  # heights of the shape nodes
+    factor: list[float] = Field(default_factory=lambda: [1.0])  # s(h) at those heights, s(0) = 1
+    speeds: list[float] = Field(default_factory=lambda: [10.0, 20.0, 30.0, 40.0])
+    cut_altitude: float | None = None  # h_e: zero wind above; None: the sensitivity's h_e
+
+
+class WindAnalysis(_Strict):
+    t_e_rule: Literal["fixed", "burnout", "sensitivity"] = "fixed"
+    t_e_s: float | None = None
+    sensitivity_threshold: float = 0.005
+    design_profile: DesignProfile = Field(default_factory=DesignProfile)
+    layers: int = 20
+    gust_speed: float = 15.24  # SI m/s (50 ft/s) unless the file is US
+
+
+class Vehicle(_Strict):
+    """A validated vehicle, always in SI. Build it with parse_vehicle, not directly."""
+
+    name: str
+    description: str = ""
+    units: Literal["SI"] = "SI"
+    reference_area: float
+    reference_length: float
+    body_length: float
+    body_diameter: float
+    stages: list[StageTable]
+    aerodynamics: AeroTables
+    launcher: Launcher
+    nominal: NominalLaunch
+    wind_analysis: WindAnalysis = Field(default_factory=WindAnalysis)
+    gravity: Literal["constant", "inverse-square"] = "constant"
+    launcher_msl: float = 0.0  # height of the launcher above mean sea level
+    _packed: Any = PrivateAttr(default=None)
+
+    def packed(self) -> PackedVehicle:
+        """The arrays for the kernels, built once per vehicle object."""
+        if self._packed is None:
+            self._packed = pack(self)
+        return self._packed
+
+    def content_hash(self) -> str:
+        """SHA-256 of the canonical SI description (tables record what they were built for)."""
+        text = json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def burnout_time_s(self, stage: int = 0) -> float:
+        """Absolute time at which the given stage's thrust ends (the first zero after thrust)."""
+        st = self.stages[stage]
+        thrust = np.asarray(st.thrust)
+        burning = np.flatnonzero(thrust > 0)
+        if burning.size == 0:
+            return st.ignition_time_s
+        last = burning[-1]
+        end = st.time_s[min(last + 1, len(st.time_s) - 1)]
+        return st.ignition_time_s + end
+
+    def t_e_s(self) -> float | None:
+        """t_e for rules that do not need the sensitivity analysis (None for 'sensitivity')."""
+        wa = self.wind_analysis
+        if wa.t_e_rule == "fixed":
+            return wa.t_e_s
+        if wa.t_e_rule == "burnout":
+            return self.burnout_time_s(0)
+        return wa.t_e_s
+
+
+# -- units ----------------------------------------------------------------------------------
+_US_FACTORS = {
+    "length": FT, "area": FT**2, "mass": SLUG, "inertia": SLUG * FT**2, "force": LBF,
+    "jet_damping": LBF * FT, "speed": FT,
+}
+_TOP_FIELDS = {"reference_area": "area", "reference_length": "length", "body_length": "length",
+               "body_diameter": "length", "launcher_msl": "length"}
+_STAGE_FIELDS = {"mass": "mass", "cg_from_nose": "length", "roll_inertia": "inertia",
+                 "pitch_inertia": "inertia", "thrust": "force", "jet_damping": "jet_damping"}
+
+
+def _scale(value: Any, factor: float) -> Any:
+    if isinstance(value, list):
+        return [_scale(v, factor) for v in value]
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return value * factor
+    return value
+
+
+def to_si(data: dict[str, Any]) -> dict[str, Any]:
+    """Convert a vehicle file's dict from its declared units to SI (a new dict)."""
+    units = data.get("units", "SI")
+    if units not in ("SI", "US"):
+        raise VehicleError("units", units, "'SI' or 'US'")
+    out = _convert(data, _US_FACTORS if units == "US" else None)
+    out["units"] = "SI"
+    return out
+
+
+def from_si(vehicle: Vehicle, units: Literal["SI", "US"] = "SI") -> dict[str, Any]:
+    """The vehicle as a file dict in the requested units (the inverse of to_si)."""
+    data = vehicle.model_dump(mode="json")
+    if units == "SI":
+        return data
+    out = _convert(data, {kind: 1.0 / size for kind, size in _US_FACTORS.items()})
+    out["units"] = "US"
+    return out
+
+
+def _convert(data: dict[str, Any], factors: dict[str, float] | None) -> dict[str, Any]:
+    """A deep copy of a vehicle dict with every dimensional field multiplied by its factor."""
+    out = json.loads(json.dumps(data))
+    if factors is None:
+        return out
+    f = factors
+    for key, kind in _TOP_FIELDS.items():
+        if key in out:
+            out[key] = _scale(out[key], f[kind])
+    for stage in out.get("stages", []) or []:
+        if isinstance(stage, dict):
+            for key, kind in _STAGE_FIELDS.items():
+                if key in stage:
+                    stage[key] = _scale(stage[key], f[kind])
+    aero = out.get("aerodynamics")
+    if isinstance(aero, dict) and "center_of_pressure" in aero:
+        aero["center_of_pressure"] = _scale(aero["center_of_pressure"], f["length"])
+    launcher = out.get("launcher")
+    if isinstance(launcher, dict):
+        for key in ("rail_length", "cg_height"):
+            if key in launcher:
+                launcher[key] = _scale(launcher[key], f["length"])
+    wa = out.get("wind_analysis")
+    if isinstance(wa, dict):
+        if "gust_speed" in wa:
+            wa["gust_speed"] = _scale(wa["gust_speed"], f["speed"])
+        dp = wa.get("design_profile")
+        if isinstance(dp, dict):
+            for key, kind in (("altitude", "length"), ("speeds", "speed"),
+                              ("cut_altitude", "length")):
+                if key in dp:
+                    dp[key] = _scale(dp[key], f[kind])
+    return out
+
+
+# -- parsing and physical checks ----------------------------------------------------------------
+def _loc(loc: tuple[Any, ...]) -> str:
+    text = ""
+    for part in loc:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text or "vehicle"
+
+
+def parse_vehicle(data: dict[str, Any]) -> Vehicle:
+    """Validate a vehicle file dict (any declared units) and return it in SI.
+
+    Raises VehicleError naming every problem: field path, value and what is allowed.
+    """
+    if not isinstance(data, dict):
+        raise VehicleError("vehicle", type(data).__name__, "a mapping of vehicle fields")
+    si = to_si(data)
+    try:
+        vehicle = Vehicle.model_validate(si)
+    except ValidationError as exc:
+        problems = [(_loc(e["loc"]), e.get("input"), e["msg"]) for e in exc.errors()]
+        raise VehicleError.many(problems) from None
+    problems = check_physical(vehicle)
+    if problems:
+        raise VehicleError.many(problems)
+    return vehicle
+
+
+def _check_series(problems: list[tuple[str, Any, str]], path: str, values: list[float],
+                  rule: str, n: int | None = None) -> None:
+    if n is not None and len(values) != n:
+        problems.append((path, f"{len(values)} values", f"exactly {n} values, one per node"))
+        return
+    for i, v in enumerate(values):
+        where = f"{path}[{i}]"
+        if not np.isfinite(v):
+            problems.append((where, v, "a finite number"))
+        elif rule == "positive" and v <= 0:
+            problems.append((where, v, "a value greater than 0"))
+        elif rule == "nonnegative" and v < 0:
+            problems.append((where, v, "a value of 0 or more"))
+        elif rule == "nonpositive" and v > 0:
+            problems.append((where, v, "a value of 0 or less (a positive value is negative damping)"))
+
+
+def _check_increasing(problems: list[tuple[str, Any, str]], path: str, values: list[float],
+                      first: float | None = None, last: float | None = None) -> None:
+    if len(values) < 2:
+        problems.append((path, values, "at least two increasing values"))
+        return
+    for i in range(1, len(values)):
+        if not values[i] > values[i - 1]:
+            problems.append((f"{path}[{i}]", values[i],
+                             f"values must increase (previous {values[i - 1]})"))
+            return
+    if first is not None and values[0] != first:
+        problems.append((f"{path}[0]", values[0], f"the table must start at {first}"))
+    if last is not None and values[-1] != last:
+        problems.append((f"{path}[{len(values) - 1}]", values[-1], f"the table must end at {last}"))
+
+
+def check_physical(v: Vehicle) -> list[tuple[str, Any, str]]:
+    """Every physical or structural problem of a vehicle as (field, value, allowed)."""
+    p: list[tuple[str, Any, str]] = []
+    for name in ("reference_area", "reference_length", "body_length", "body_diameter"):
+        _check_series(p, name, [getattr(v, name)], "positive")
+    if not v.stages:
+        p.append(("stages", [], "at least one stage"))
+    previous_ignition = -np.inf
+    for k, st in enumerate(v.stages):
+        base = f"stages[{k}]"
+        n = len(st.time_s)
+        _check_increasing(p, f"{base}.time_s", st.time_s, first=0.0)
+        if not st.ignition_time_s > previous_ignition:
+            p.append((f"{base}.ignition_time_s", st.ignition_time_s,
+                      "a time later than the previous stage's ignition"))
+        if k == 0 and st.ignition_time_s != 0.0:
+            p.append((f"{base}.ignition_time_s", st.ignition_time_s, "0 for the first stage"))
+        previous_ignition = st.ignition_time_s
+        _check_series(p, f"{base}.mass", st.mass, "positive", n)
+        _check_series(p, f"{base}.roll_inertia", st.roll_inertia, "positive", n)
+        _check_series(p, f"{base}.pitch_inertia", st.pitch_inertia, "positive", n)
+        _check_series(p, f"{base}.thrust", st.thrust, "nonnegative", n)
+        if st.jet_damping is not None:
+            _check_series(p, f"{base}.jet_damping", st.jet_damping, "nonnegative", n)
+        _check_series(p, f"{base}.cg_from_nose", st.cg_from_nose, "finite", n)
+        for i, x in enumerate(st.cg_from_nose):
+            if np.isfinite(x) and not 0.0 <= x <= v.body_length:
+                p.append((f"{base}.cg_from_nose[{i}]", x,
+                          f"a point inside the body, 0..{v.body_length:.4g} m from the nose"))
+        if k + 1 < len(v.stages) and st.time_s:
+            next_ignition = v.stages[k + 1].ignition_time_s
+            if st.ignition_time_s + st.time_s[-1] > next_ignition + 1e-9:
+                p.append((f"{base}.time_s[{n - 1}]", st.time_s[-1],
+                          f"at most {next_ignition - st.ignition_time_s:.6g} s: the table must end "
+                          "by the next stage's ignition"))
+    a = v.aerodynamics
+    _check_increasing(p, "aerodynamics.mach", a.mach, first=0.0)
+    _check_increasing(p, "aerodynamics.incidence_deg", a.incidence_deg, first=0.0, last=180.0)
+    nm, ne = len(a.mach), len(a.incidence_deg)
+    for name, rule in (("normal_force", "nonnegative"), ("axial_force", "finite"),
+                       ("center_of_pressure", "finite")):
+        table = getattr(a, name)
+        if len(table) != nm:
+            p.append((f"aerodynamics.{name}", f"{len(table)} rows", f"{nm} rows, one per Mach"))
+            continue
+        for i, row in enumerate(table):
+            _check_series(p, f"aerodynamics.{name}[{i}]", row, rule, ne)
+    _check_series(p, "aerodynamics.pitch_damping", a.pitch_damping, "nonpositive", nm)
+    if a.pitch_damping_etadot is not None:
+        _check_series(p, "aerodynamics.pitch_damping_etadot", a.pitch_damping_etadot, "finite", nm)
+    la = v.launcher
+    _check_series(p, "launcher.rail_length", [la.rail_length], "nonnegative")
+    _check_series(p, "launcher.cg_height", [la.cg_height], "positive")
+    lo, hi = la.elevation_limits_deg
+    if not 0.0 <= lo < hi <= 90.0:
+        p.append(("launcher.elevation_limits_deg", [lo, hi], "0 <= min < max <= 90 degrees"))
+    if not v.nominal.elevation_deg > 0 or v.nominal.elevation_deg > 90:
+        p.append(("nominal.elevation_deg", v.nominal.elevation_deg, "above 0 and at most 90 deg"))
+    wa = v.wind_analysis
+    if wa.t_e_rule == "fixed" and (wa.t_e_s is None or not wa.t_e_s > 0):
+        p.append(("wind_analysis.t_e_s", wa.t_e_s, "a time after launch in s for t_e_rule 'fixed'"))
+    if not 0 < wa.sensitivity_threshold < 0.5:
+        p.append(("wind_analysis.sensitivity_threshold", wa.sensitivity_threshold,
+                  "a fraction between 0 and 0.5"))
+    if not 2 <= wa.layers <= 200:
+        p.append(("wind_analysis.layers", wa.layers, "an integer from 2 to 200"))
+    _check_series(p, "wind_analysis.gust_speed", [wa.gust_speed], "positive")
+    dp = wa.design_profile
+    if len(dp.altitude) != len(dp.factor) or not dp.altitude:
+        p.append(("wind_analysis.design_profile.factor", dp.factor, "one factor per altitude"))
+    else:
+        if dp.altitude[0] != 0 or dp.factor[0] != 1:
+            p.append(("wind_analysis.design_profile", [dp.altitude[0], dp.factor[0]],
+                      "the shape starts at altitude 0 with factor 1"))
+        if len(dp.altitude) > 1:
+            _check_increasing(p, "wind_analysis.design_profile.altitude", dp.altitude)
+        _check_series(p, "wind_analysis.design_profile.factor", dp.factor, "nonnegative")
+    _check_series(p, "wind_analysis.design_profile.speeds", dp.speeds, "positive")
+    if any(b <= a for a, b in zip(dp.speeds, dp.speeds[1:], strict=False)):
+        p.append(("wind_analysis.design_profile.speeds", dp.speeds, "increasing speeds"))
+    return p
+
+
+# -- packing for the kernels ------------------------------------------------------------------
+class PackedVehicle(NamedTuple):
+    """The vehicle as arrays for the compiled equations of motion (SI, radians)."""
+
+    time_s: np.ndarray  # (n,) absolute times; a repeated time is a stage change
+    mass_kg: np.ndarray
+    cg_m: np.ndarray
+    roll_inertia: np.ndarray
+    pitch_inertia: np.ndarray
+    thrust_n: np.ndarray
+    jet_damping: np.ndarray
+    mach: np.ndarray  # (m,)
+    incidence_rad: np.ndarray  # (k,)
+    c_n: np.ndarray  # (m, k)
+    c_a: np.ndarray  # (m, k)
+    x_cp_m: np.ndarray  # (m, k)
+    c_damp: np.ndarray  # (m,) C_mq + C_m_etadot
+    reference_area_m2: float
+    reference_length_m: float
+    rail_length_m: float
+    cg_height_m: float
+    inverse_square_gravity: bool
+    breakpoints_s: np.ndarray  # times where the tables have kinks or jumps
+
+
+def pack(v: Vehicle) -> PackedVehicle:
+    """Concatenate the stages over absolute time and pack the aerodynamic tables."""
+    cols: dict[str, list[float]] = {k: [] for k in
+                                    ("t", "m", "cg", "ixx", "iyy", "thrust", "jd")}
+    for k, st in enumerate(v.stages):
+        jd = st.jet_damping or [0.0] * len(st.time_s)
+        rows = list(zip(st.time_s, st.mass, st.cg_from_nose, st.roll_inertia, st.pitch_inertia,
+                        st.thrust, jd, strict=True))
+        for row in rows:
+            for key, value in zip(cols, (st.ignition_time_s + row[0], *row[1:]), strict=True):
+                cols[key].append(value)
+        if k + 1 < len(v.stages):
+            # hold this stage's last values until the next ignition, so the jump is exact there
+            t_next = v.stages[k + 1].ignition_time_s
+            last = rows[-1]
+            for key, value in zip(cols, (t_next, *last[1:]), strict=True):
+                cols[key].append(value)
+    a = v.aerodynamics
+    damp = np.asarray(a.pitch_damping) + np.asarray(a.pitch_damping_etadot or 0.0)
+    times = np.asarray(cols["t"])
+    return PackedVehicle(
+        time_s=times, mass_kg=np.asarray(cols["m"]), cg_m=np.asarray(cols["cg"]),
+        roll_inertia=np.asarray(cols["ixx"]), pitch_inertia=np.asarray(cols["iyy"]),
+        thrust_n=np.asarray(cols["thrust"]), jet_damping=np.asarray(cols["jd"]),
+        mach=np.asarray(a.mach, dtype=float), incidence_rad=np.radians(a.incidence_deg),
+        c_n=np.asarray(a.normal_force, dtype=float), c_a=np.asarray(a.axial_force, dtype=float),
+        x_cp_m=np.asarray(a.center_of_pressure, dtype=float), c_damp=damp.astype(float),
+        reference_area_m2=float(v.reference_area), reference_length_m=float(v.reference_length),
+        rail_length_m=float(v.launcher.rail_length), cg_height_m=float(v.launcher.cg_height),
+        inverse_square_gravity=v.gravity == "inverse-square",
+        breakpoints_s=np.unique(times),
+    )
