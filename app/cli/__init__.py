@@ -13,7 +13,13 @@ def _root() -> None:
     """Wind compensation for launching unguided rockets (NASA TN D-645 and beyond)."""
 
 
-def main() -> None:
-    from app.cli import simulate  # noqa: F401  (registers its commands)
+#: modules under app/cli that register commands on `cli` when imported
+COMMAND_MODULES: tuple[str, ...] = ("simulate",)
 
+
+def main() -> None:
+    import importlib
+
+    for name in COMMAND_MODULES:
+        importlib.import_module(f"app.cli.{name}")
     cli()

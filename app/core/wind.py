@@ -231,3 +231,23 @@ def wind_at(alt: np.ndarray, north: np.ndarray, east: np.ndarray, n: int, h: flo
     out[0] = north[lo] + w * (north[lo + 1] - north[lo])
     out[1] = east[lo] + w * (east[lo + 1] - east[lo])
     return 0
+
+
+@dataclass(frozen=True)
+class LayerWinds:
+    """Wind typed or measured per layer: one speed and FROM-direction per layer.
+
+    layer: (n,) 1-based layer numbers (counted from the ground) or None when bounds are given;
+    bottom_m, top_m: (n,) layer bounds above the launcher, NaN when only numbers are given;
+    speed_m_s, from_deg: (n,) the layer's wind.
+    """
+
+    speed_m_s: np.ndarray
+    from_deg: np.ndarray
+    layer: np.ndarray | None = None
+    bottom_m: np.ndarray | None = None
+    top_m: np.ndarray | None = None
+    source: str = ""
+
+    def __len__(self) -> int:
+        return int(np.asarray(self.speed_m_s).size)
