@@ -14,8 +14,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from app.core.atmosphere import AtmosphereTable
-from app.core.dynamics import (N_DIAG, N_STATE, derivative, initial_state, rail_axis,
-                               time_interval)
+from app.core.dynamics import N_DIAG, N_STATE, derivative, initial_state, rail_axis, time_interval
 from app.core.integrate import FLAG_RAIL_STUCK, STATUS_GROUND, STATUS_OK, STATUS_RAIL
 from app.core.vehicle import PackedVehicle
 
