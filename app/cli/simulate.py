@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from app.catalog import load_vehicle
@@ -33,14 +32,6 @@ def resolve_time(vehicle: Vehicle, until: str) -> float:
     if not value > 0:
         raise InputError("--until", until, "a time after launch, in seconds")
     return value
-
-
-def design_wind(vehicle: Vehicle, surface_speed_m_s: float, from_deg: float) -> WindProfile:
-    """The vehicle's design profile of the given surface speed and direction."""
-    dp = vehicle.wind_analysis.design_profile
-    cut = dp.cut_altitude if dp.cut_altitude is not None else 1e5
-    return WindProfile.design(surface_speed_m_s, from_deg, np.asarray(dp.altitude),
-                              np.asarray(dp.factor), cut)
 
 
 def flight_summary(result: FlightResult, i: int = 0, k: int = -1) -> dict[str, object]:
@@ -96,7 +87,7 @@ def simulate_command(
         wind = snd.wind_profile()
         atmosphere = snd.atmosphere()
     elif wind_speed:
-        wind = design_wind(v, speed_to_m_s(wind_speed, units), wind_from)
+        wind = v.design_wind(speed_to_m_s(wind_speed, units), wind_from)
     else:
         wind = WindProfile.calm()
     result = simulate(v, elevation_deg, azimuth_deg, wind, times_s=[t_end],

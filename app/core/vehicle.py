@@ -24,6 +24,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError
 
 from app.core.units import FT, LBF, SLUG
+from app.core.wind import TOP_OF_MODEL_M, WindProfile
 from app.errors import VehicleError
 
 
@@ -121,6 +122,17 @@ class Vehicle(_Strict):
         last = burning[-1]
         end = st.time_s[min(last + 1, len(st.time_s) - 1)]
         return st.ignition_time_s + end
+
+    def design_wind(self, surface_speed_m_s: float, from_deg: float,
+                    cut_altitude_m: float | None = None) -> WindProfile:
+        """The vehicle's design profile of the given surface speed and FROM-direction.
+
+        Cut at cut_altitude_m, else at the profile's cut_altitude (h_e), else not at all.
+        """
+        dp = self.wind_analysis.design_profile
+        cut = cut_altitude_m if cut_altitude_m is not None else dp.cut_altitude
+        return WindProfile.design(surface_speed_m_s, from_deg, np.asarray(dp.altitude),
+                                  np.asarray(dp.factor), TOP_OF_MODEL_M if cut is None else cut)
 
     def t_e_s(self) -> float | None:
         """t_e for rules that do not need the sensitivity analysis (None for 'sensitivity')."""
