@@ -135,11 +135,11 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
             if steps >= max_steps:
                 status = STATUS_STEPS
                 break
+            h = min(h, h_max)
             last = False
             if h >= t_stop - t:
                 h = t_stop - t
                 last = True
-            h = min(h, h_max)
             step_flags = _rk_step(t, y, h, k, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
                                   y_new, tmp, diag, scratch)
             err = _error_norm(y, y_new, k, h, rtol)
