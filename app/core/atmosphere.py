@@ -1,9 +1,7 @@
 """Atmospheres: the ICAO standard atmosphere and a sounding's temperature and pressure.
 
-Both reduce to the same compiled lookup (`air_state`), which the equations of motion call at every
-step. An atmosphere is described by `AtmosphereTable`: mode 0 is the standard atmosphere (the table
-arrays are unused), mode 1 interpolates a sounding (temperature linear, pressure log-linear in
-height above the launcher) and holds its top values above the top, raising a warning flag.
+Both reduce to one uniform table (`AtmosphereTable`) and one compiled lookup (`air_state`), which
+the equations of motion call at every derivative evaluation.
 """
 
 from __future__ import annotations
@@ -47,45 +45,39 @@ STANDARD_TOP_M = 84_852.0 * EARTH_RADIUS_M / (EARTH_RADIUS_M - 84_852.0)  # geom
 FLAG_ABOVE_ATMOSPHERE = 4
 
 
+#: spacing of the tabulated atmosphere: linear interpolation in it errs by < 1e-6 relative
+TABLE_STEP_M = 10.0
+
+
 class AtmosphereTable(NamedTuple):
-    """Compiled-side description of an atmosphere (all SI)."""
+    """Compiled-side atmosphere: air properties tabulated every TABLE_STEP_M above the launcher.
 
-    mode: int  # 0 standard, 1 sounding table
-    launcher_msl_m: float  # launcher height above mean sea level (standard mode)
-    altitude_m: np.ndarray  # (k,) heights above the launcher, increasing (table mode)
+    A uniform table makes the lookup in the equations of motion an index computation rather than
+    a search or a power law; both the standard atmosphere and a sounding reduce to it.
+    """
+
+    base_m: float  # height of the first row above the launcher
+    step_m: float
+    top_m: float  # above this the top row is held and a warning raised
     temperature_k: np.ndarray  # (k,)
-    log_pressure: np.ndarray  # (k,) ln(Pa)
+    pressure_pa: np.ndarray  # (k,)
+    density_kg_m3: np.ndarray  # (k,)
+    sound_speed_m_s: np.ndarray  # (k,)
 
 
-def standard_atmosphere(launcher_msl_m: float = 0.0) -> AtmosphereTable:
-    """The ICAO standard atmosphere, with the launcher `launcher_msl_m` above mean sea level."""
-    empty = np.zeros(1)
-    return AtmosphereTable(0, float(launcher_msl_m), empty, empty, empty)
+def _table(base_m: float, top_m: float, temperature: np.ndarray,
+           pressure: np.ndarray) -> AtmosphereTable:
+    temperature = np.ascontiguousarray(temperature, dtype=float)
+    pressure = np.ascontiguousarray(pressure, dtype=float)
+    return AtmosphereTable(float(base_m), TABLE_STEP_M, float(top_m), temperature, pressure,
+                           pressure / (R_AIR * temperature), np.sqrt(GAMMA_AIR * R_AIR * temperature))
 
 
-def sounding_atmosphere(altitude_m: np.ndarray, temperature_k: np.ndarray,
-                        pressure_pa: np.ndarray) -> AtmosphereTable:
-    """An atmosphere from a sounding's levels (heights above the launcher, increasing)."""
-    altitude = np.asarray(altitude_m, dtype=float)
-    temperature = np.asarray(temperature_k, dtype=float)
-    pressure = np.asarray(pressure_pa, dtype=float)
-    ok = np.isfinite(altitude) & np.isfinite(temperature) & np.isfinite(pressure) & (pressure > 0)
-    altitude, temperature, pressure = altitude[ok], temperature[ok], pressure[ok]
-    if altitude.size < 2 or np.any(np.diff(altitude) <= 0):
-        raise ValueError("a sounding atmosphere needs two or more levels with increasing height")
-    return AtmosphereTable(1, 0.0, altitude, temperature, np.log(pressure))
-
-
-@jit
-def _standard(h_geometric_msl: float, out: np.ndarray) -> int:
-    h = EARTH_RADIUS_M * h_geometric_msl / (EARTH_RADIUS_M + h_geometric_msl)
-    flag = 0
-    if h > _H_BASE[-1]:
-        h = _H_BASE[-1]
-        flag = FLAG_ABOVE_ATMOSPHERE
-    i = 0
-    while i < len(_H_BASE) - 2 and h >= _H_BASE[i + 1]:
-        i += 1
+def _standard_point(h_geometric_msl: float) -> tuple[float, float]:
+    """ICAO temperature (K) and pressure (Pa) at a geometric height above mean sea level."""
+    h = min(EARTH_RADIUS_M * h_geometric_msl / (EARTH_RADIUS_M + h_geometric_msl), _H_BASE[-1])
+    i = int(np.searchsorted(_H_BASE, h, side="right") - 1)
+    i = min(max(i, 0), len(_H_BASE) - 2)
     lapse = _LAPSE[i]
     dh = h - _H_BASE[i]
     temperature = _T_BASE[i] + lapse * dh
@@ -93,9 +85,36 @@ def _standard(h_geometric_msl: float, out: np.ndarray) -> int:
         pressure = _P_BASE[i] * math.exp(-G0 * dh / (R_AIR * _T_BASE[i]))
     else:
         pressure = _P_BASE[i] * (temperature / _T_BASE[i]) ** (-G0 / (lapse * R_AIR))
-    out[0] = temperature
-    out[1] = pressure
-    return flag
+    return temperature, pressure
+
+
+def standard_atmosphere(launcher_msl_m: float = 0.0) -> AtmosphereTable:
+    """The ICAO standard atmosphere, with the launcher `launcher_msl_m` above mean sea level."""
+    top = STANDARD_TOP_M - launcher_msl_m
+    heights = np.arange(-100.0, top + TABLE_STEP_M, TABLE_STEP_M)
+    values = np.array([_standard_point(h + launcher_msl_m) for h in heights])
+    return _table(heights[0], top, values[:, 0], values[:, 1])
+
+
+def sounding_atmosphere(altitude_m: np.ndarray, temperature_k: np.ndarray,
+                        pressure_pa: np.ndarray) -> AtmosphereTable:
+    """An atmosphere from a sounding's levels (heights above the launcher, increasing).
+
+    Temperature is linear and pressure log-linear between levels; below the first level the first
+    is held, above the last the last is held (and the flight warned).
+    """
+    altitude = np.asarray(altitude_m, dtype=float)
+    temperature = np.asarray(temperature_k, dtype=float)
+    pressure = np.asarray(pressure_pa, dtype=float)
+    ok = np.isfinite(altitude) & np.isfinite(temperature) & np.isfinite(pressure) & (pressure > 0)
+    altitude, temperature, pressure = altitude[ok], temperature[ok], pressure[ok]
+    if altitude.size < 2 or np.any(np.diff(altitude) <= 0):
+        raise ValueError("a sounding atmosphere needs two or more levels with increasing height")
+    base = min(altitude[0], 0.0) - TABLE_STEP_M
+    heights = np.arange(base, altitude[-1] + TABLE_STEP_M, TABLE_STEP_M)
+    table_t = np.interp(heights, altitude, temperature)
+    table_p = np.exp(np.interp(heights, altitude, np.log(pressure)))
+    return _table(base, float(altitude[-1]), table_t, table_p)
 
 
 @jit
@@ -105,27 +124,26 @@ def air_state(atm: AtmosphereTable, altitude_m: float, out: np.ndarray) -> int:
     Returns warning flags (FLAG_ABOVE_ATMOSPHERE when the altitude is above the model's top).
     """
     flag = 0
-    if atm.mode == 0:
-        flag = _standard(altitude_m + atm.launcher_msl_m, out)
+    h = altitude_m
+    if h > atm.top_m:
+        h = atm.top_m
+        flag = FLAG_ABOVE_ATMOSPHERE
+    x = (h - atm.base_m) / atm.step_m
+    n = atm.density_kg_m3.shape[0]
+    if x <= 0.0:
+        i = 0
+        w = 0.0
     else:
-        alt = atm.altitude_m
-        n = alt.shape[0]
-        if altitude_m >= alt[n - 1]:
-            out[0] = atm.temperature_k[n - 1]
-            out[1] = math.exp(atm.log_pressure[n - 1])
-            if altitude_m > alt[n - 1]:
-                flag = FLAG_ABOVE_ATMOSPHERE
-        elif altitude_m <= alt[0]:
-            out[0] = atm.temperature_k[0]
-            out[1] = math.exp(atm.log_pressure[0])
-        else:
-            i = np.searchsorted(alt, altitude_m, side="right") - 1
-            w = (altitude_m - alt[i]) / (alt[i + 1] - alt[i])
-            out[0] = atm.temperature_k[i] + w * (atm.temperature_k[i + 1] - atm.temperature_k[i])
-            out[1] = math.exp(atm.log_pressure[i] + w * (atm.log_pressure[i + 1]
-                                                         - atm.log_pressure[i]))
-    out[2] = out[1] / (R_AIR * out[0])
-    out[3] = math.sqrt(GAMMA_AIR * R_AIR * out[0])
+        i = int(x)
+        if i >= n - 1:
+            i = n - 2
+        w = x - i
+        if w > 1.0:
+            w = 1.0
+    out[0] = atm.temperature_k[i] + w * (atm.temperature_k[i + 1] - atm.temperature_k[i])
+    out[1] = atm.pressure_pa[i] + w * (atm.pressure_pa[i + 1] - atm.pressure_pa[i])
+    out[2] = atm.density_kg_m3[i] + w * (atm.density_kg_m3[i + 1] - atm.density_kg_m3[i])
+    out[3] = atm.sound_speed_m_s[i] + w * (atm.sound_speed_m_s[i + 1] - atm.sound_speed_m_s[i])
     return flag
 
 

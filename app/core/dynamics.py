@@ -58,34 +58,39 @@ def _lerp_time(times: np.ndarray, values: np.ndarray, it: int, t: float) -> floa
 
 
 @jit
-def _aero(veh: PackedVehicle, mach: float, eta: float, out: np.ndarray) -> int:
-    """Bilinear lookup of C_N, C_A, x_cp over Mach x incidence, and the damping sum over Mach."""
-    flag = 0
-    m = veh.mach
-    nm = m.shape[0]
-    if mach >= m[nm - 1]:
-        i = nm - 2
-        wm = 1.0
-        if mach > m[nm - 1]:
-            flag = FLAG_MACH_ABOVE_TABLE
-    else:
-        i = np.searchsorted(m, mach, side="right") - 1
-        wm = (mach - m[i]) / (m[i + 1] - m[i])
-    e = veh.incidence_rad
-    ne = e.shape[0]
-    if eta >= e[ne - 1]:
-        j = ne - 2
-        we = 1.0
-    else:
-        j = np.searchsorted(e, eta, side="right") - 1
-        we = (eta - e[j]) / (e[j + 1] - e[j])
-    for k in range(3):
-        tab = veh.c_n if k == 0 else (veh.c_a if k == 1 else veh.x_cp_m)
-        lo = tab[i, j] + we * (tab[i, j + 1] - tab[i, j])
-        hi = tab[i + 1, j] + we * (tab[i + 1, j + 1] - tab[i + 1, j])
-        out[k] = lo + wm * (hi - lo)
-    out[3] = veh.c_damp[i] + wm * (veh.c_damp[i + 1] - veh.c_damp[i])
-    return flag
+def _bracket(xs: np.ndarray, x: float) -> tuple[int, float, bool]:
+    """Interval index and weight of x in the increasing grid xs, clamped; True when x > xs[-1]."""
+    n = xs.shape[0]
+    if x >= xs[n - 1]:
+        return n - 2, 1.0, x > xs[n - 1]
+    if x <= xs[0]:
+        return 0, 0.0, False
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if xs[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (x - xs[lo]) / (xs[lo + 1] - xs[lo]), False
+
+
+@jit
+def _bilinear(tab: np.ndarray, i: int, j: int, wm: float, we: float) -> float:
+    lo = tab[i, j] + we * (tab[i, j + 1] - tab[i, j])
+    hi = tab[i + 1, j] + we * (tab[i + 1, j + 1] - tab[i + 1, j])
+    return lo + wm * (hi - lo)
+
+
+@jit
+def _aero(veh: PackedVehicle, mach: float, eta: float) -> tuple[float, float, float, float, int]:
+    """C_N, C_A, x_cp (bilinear over Mach x incidence), C_mq + C_m_etadot (over Mach), flags."""
+    i, wm, above = _bracket(veh.mach, mach)
+    j, we, _ = _bracket(veh.incidence_rad, eta)
+    damp = veh.c_damp[i] + wm * (veh.c_damp[i + 1] - veh.c_damp[i])
+    return (_bilinear(veh.c_n, i, j, wm, we), _bilinear(veh.c_a, i, j, wm, we),
+            _bilinear(veh.x_cp_m, i, j, wm, we), damp, FLAG_MACH_ABOVE_TABLE if above else 0)
 
 
 @jit
@@ -102,7 +107,8 @@ def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehic
     flags |= air_state(atm, altitude, scratch)
     rho = scratch[2]
     sound = scratch[3]
-    flags |= wind_at(w_alt, w_north, w_east, w_count, altitude, scratch[4:6])
+    wind_n, wind_e, wind_flags = wind_at(w_alt, w_north, w_east, w_count, altitude)
+    flags |= wind_flags
 
     q0, q1, q2, q3 = y[6], y[7], y[8], y[9]
     norm2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
@@ -117,8 +123,8 @@ def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehic
     c21 = s * (q2 * q3 + q0 * q1)
     c22 = 1.0 - s * (q1 * q1 + q2 * q2)
 
-    van = y[3] - scratch[4]
-    vae = y[4] - scratch[5]
+    van = y[3] - wind_n
+    vae = y[4] - wind_e
     vad = y[5]
     # air-relative velocity in body axes (transpose of body-to-Earth)
     ub = c00 * van + c10 * vae + c20 * vad
@@ -129,8 +135,8 @@ def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehic
     eta = math.atan2(cross, ub)  # 0..pi, well conditioned near 0 and 180 deg
     mach = speed_air / sound
     qbar = 0.5 * rho * speed_air * speed_air
-    flags |= _aero(veh, mach, eta, scratch[6:10])
-    c_n, c_a, x_cp, c_damp = scratch[6], scratch[7], scratch[8], scratch[9]
+    c_n, c_a, x_cp, c_damp, aero_flags = _aero(veh, mach, eta)
+    flags |= aero_flags
     area = veh.reference_area_m2
 
     fx = thrust - qbar * area * c_a

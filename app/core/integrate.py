@@ -45,8 +45,9 @@ _A = np.array([
 _B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
 _E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
 
-# absolute error scales per state component (m, m/s, -, rad/s), multiplied by rtol
-_ATOL_SCALE = np.array([10.0, 10.0, 10.0, 1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])
+# state groups (position, velocity, quaternion, rates) and their absolute error floors, times rtol
+_GROUP_START = np.array([0, 3, 6, 10, 13])
+_ATOL_SCALE = np.array([10.0, 1.0, 1e-3, 1e-3])
 
 
 @jit
@@ -71,13 +72,26 @@ def _rk_step(t: float, y: np.ndarray, h: float, k: np.ndarray, on_rail: bool, it
 
 @jit
 def _error_norm(y: np.ndarray, y_new: np.ndarray, k: np.ndarray, h: float, rtol: float) -> float:
+    """RMS of the scaled local error estimate.
+
+    Each component is scaled by the size of its vector (position, velocity, quaternion, rates),
+    not by its own size, so that the step sequence does not depend on the launcher azimuth.
+    """
     total = 0.0
-    for j in range(N_STATE):
-        err = 0.0
-        for s in range(7):
-            err += _E[s] * k[s, j]
-        scale = rtol * (_ATOL_SCALE[j] + max(abs(y[j]), abs(y_new[j])))
-        total += (h * err / scale) ** 2
+    for g in range(4):
+        lo = _GROUP_START[g]
+        hi = _GROUP_START[g + 1]
+        size_old = 0.0
+        size_new = 0.0
+        for j in range(lo, hi):
+            size_old += y[j] * y[j]
+            size_new += y_new[j] * y_new[j]
+        scale = rtol * (_ATOL_SCALE[g] + math.sqrt(max(size_old, size_new)))
+        for j in range(lo, hi):
+            err = 0.0
+            for s in range(7):
+                err += _E[s] * k[s, j]
+            total += (h * err / scale) ** 2
     return math.sqrt(total / N_STATE)
 
 

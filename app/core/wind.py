@@ -208,17 +208,14 @@ class WindBatch:
 
 
 @jit
-def wind_at(alt: np.ndarray, north: np.ndarray, east: np.ndarray, n: int, h: float,
-            out: np.ndarray) -> int:
-    """Compiled lookup: out[0], out[1] = north, east wind (m/s) at height h. Returns flags."""
+def wind_at(alt: np.ndarray, north: np.ndarray, east: np.ndarray, n: int,
+            h: float) -> tuple[float, float, int]:
+    """Compiled lookup: (north, east) wind in m/s at height h, and warning flags."""
     if h <= alt[0]:
-        out[0] = north[0]
-        out[1] = east[0]
-        return 0
+        return north[0], east[0], 0
     if h >= alt[n - 1]:
-        out[0] = north[n - 1]
-        out[1] = east[n - 1]
-        return FLAG_ABOVE_WIND_PROFILE if (h > alt[n - 1] and alt[n - 1] < TOP_OF_MODEL_M) else 0
+        flag = FLAG_ABOVE_WIND_PROFILE if (h > alt[n - 1] and alt[n - 1] < TOP_OF_MODEL_M) else 0
+        return north[n - 1], east[n - 1], flag
     lo = 0
     hi = n - 1
     while hi - lo > 1:  # last index with alt[lo] <= h, so a repeated height takes the upper value
@@ -228,10 +225,8 @@ def wind_at(alt: np.ndarray, north: np.ndarray, east: np.ndarray, n: int, h: flo
         else:
             hi = mid
     w = (h - alt[lo]) / (alt[lo + 1] - alt[lo])
-    out[0] = north[lo] + w * (north[lo + 1] - north[lo])
-    out[1] = east[lo] + w * (east[lo + 1] - east[lo])
-    return 0
-
+    return (north[lo] + w * (north[lo + 1] - north[lo]),
+            east[lo] + w * (east[lo + 1] - east[lo]), 0)
 
 @dataclass(frozen=True)
 class LayerWinds:

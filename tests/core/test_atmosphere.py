@@ -14,7 +14,8 @@ def test_icao_sea_level_and_tropopause() -> None:
     atm = standard_atmosphere()
     tropopause_geometric_m = 11_000.0 * 6_356_766.0 / (6_356_766.0 - 11_000.0)
     air = air_properties(atm, np.array([0.0, tropopause_geometric_m]))
-    assert air["temperature_k"] == pytest.approx([288.15, 216.65], abs=1e-6)
+    # the 10 m table rounds the tropopause's kink by a few mK
+    assert air["temperature_k"] == pytest.approx([288.15, 216.65], abs=0.01)
     assert air["pressure_pa"][0] == pytest.approx(101_325.0)
     assert air["pressure_pa"][1] == pytest.approx(22_632.0, rel=1e-4)
     assert air["density_kg_m3"][0] == pytest.approx(1.225, rel=1e-4)

@@ -49,13 +49,13 @@ def test_compiled_lookup_matches_the_python_one_and_flags_the_top() -> None:
     profile = WindProfile.from_speed_direction([0.0, 300.0, 300.0, 900.0], [2.0, 8.0, 3.0, 12.0],
                                                [10.0, 40.0, 60.0, 200.0])
     batch = WindBatch([profile])
-    out = np.empty(2)
+    table = (batch.altitude_m[0], batch.north_m_s[0], batch.east_m_s[0], 4)
     for h in (0.0, 150.0, 300.0, 600.0, 900.0):
-        flag = wind_at(batch.altitude_m[0], batch.north_m_s[0], batch.east_m_s[0], 4, h, out)
+        north_c, east_c, flag = wind_at(*table, h)
         north, east = profile.components_at(h)
-        assert out == pytest.approx([float(north), float(east)])
+        assert [north_c, east_c] == pytest.approx([float(north), float(east)])
         assert flag == 0
-    assert wind_at(batch.altitude_m[0], batch.north_m_s[0], batch.east_m_s[0], 4, 950.0, out) != 0
+    assert wind_at(*table, 950.0)[2] != 0
 
 
 def test_bad_profiles_are_refused_with_the_field() -> None:

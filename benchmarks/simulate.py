@@ -1,0 +1,78 @@
+"""Speed of the simulator: prints milliseconds per trajectory, one run, on this machine.
+
+A 25 s flight of the synthetic test vehicle through a 40 ft/s design wind:
+  - one warm trajectory with the fast integrator (median of repeats);
+  - a batch of 1,024 trajectories (different winds and settings) with the fast integrator;
+  - one trajectory with the reference integrator (scipy DOP853, rtol 1e-10);
+and the ratios. Run: .venv/bin/python benchmarks/simulate.py
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from app.catalog import load_vehicle
+from app.core.flight import simulate
+from app.core.units import FT
+
+VEHICLE = Path(__file__).resolve().parents[1] / "tests" / "data" / "test_rocket.yaml"
+FLIGHT_S = 25.0
+
+
+def _time(func, repeats: int) -> list[float]:
+    out = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        func()
+        out.append(time.perf_counter() - start)
+    return out
+
+
+def main() -> None:
+    vehicle = load_vehicle(VEHICLE)
+    wind = vehicle.design_wind(40 * FT, 45.0)
+    rng = np.random.default_rng(1)
+    n = 1024
+    winds = [vehicle.design_wind(s, d) for s, d in zip(rng.uniform(0, 40 * FT, n),
+                                                        rng.uniform(0, 360, n), strict=True)]
+    elevations = rng.uniform(70, 88, n)
+
+    def one() -> None:
+        simulate(vehicle, 80.0, 0.0, wind, times_s=[FLIGHT_S])
+
+    def batch() -> None:
+        simulate(vehicle, elevations, 0.0, winds, times_s=[FLIGHT_S])
+
+    def reference() -> None:
+        simulate(vehicle, 80.0, 0.0, wind, times_s=[FLIGHT_S], integrator="reference")
+
+    start = time.perf_counter()
+    one()
+    batch()
+    first_s = time.perf_counter() - start  # compile or load from the on-disk cache
+    single_ms = statistics.median(_time(one, 50)) * 1e3
+    batch_s = min(_time(batch, 3))
+    batch_ms = batch_s / n * 1e3
+    ref_ms = statistics.median(_time(reference, 3)) * 1e3
+    steps = simulate(vehicle, 80.0, 0.0, wind, times_s=[FLIGHT_S]).steps[0]
+    print(f"machine: {os.cpu_count()} cores; vehicle {vehicle.name}; {FLIGHT_S:g} s flight; "
+          f"{steps} accepted steps")
+    print(f"first call (compile or cache load):       {first_s * 1e3:9.1f} ms")
+    print(f"fast, one warm trajectory:                {single_ms:9.3f} ms")
+    print(f"fast, batch of {n}:                     {batch_ms:9.3f} ms per trajectory "
+          f"({n / batch_s:,.0f} trajectories/s)")
+    print(f"reference (DOP853, rtol 1e-10), one:      {ref_ms:9.1f} ms")
+    print(f"ratio reference / fast single:            {ref_ms / single_ms:9.0f} x")
+    print(f"ratio reference / fast batched:           {ref_ms / batch_ms:9.0f} x")
+
+
+if __name__ == "__main__":
+    main()
