@@ -1,0 +1,268 @@
+"""The compensation table (METHOD section 7c): storage, lookup, JSON, comparison.
+
+A table holds, for each design speed V, launcher settings against the wind direction RELATIVE to
+the firing azimuth, rel = Lambda - theta_w (mod 360): the elevation and the azimuth offset
+alpha - Lambda. On a flat Earth with a roll-symmetric vehicle nothing else depends on Lambda, so
+one table serves every firing azimuth. Each speed has its own direction grid (5 deg or finer,
+refined where the settings change fast).
+
+Lookup interpolates linearly and periodically in direction, then linearly in speed between the
+table's speeds (V = 0 is the nominal setting). A wind above the strongest speed is extrapolated
+linearly and flagged; settings outside the launcher's limits and neighbours of grid points that
+did not converge are flagged. Nothing is clipped.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from app.errors import InputError
+from app.method.nominal import Nominal
+from app.method.sensitivity import Layers, Sensitivity
+from app.method.weighting import DesignShape
+
+FORMAT = "windcomp-compensation-table/1"
+
+#: per-point status of a table's grid
+STATUS_OK, STATUS_NOT_CONVERGED, STATUS_OUTSIDE_LIMITS, STATUS_FAILED = 0, 1, 2, 3
+STATUS_NAMES = {STATUS_OK: "ok", STATUS_NOT_CONVERGED: "not_converged",
+                STATUS_OUTSIDE_LIMITS: "outside_launcher_limits", STATUS_FAILED: "failed"}
+_STATUS_CODES = {name: code for code, name in STATUS_NAMES.items()}
+
+FLAG_TEXT = {
+    "wind_above_table": "the wind is stronger than the table's strongest design profile: the "
+                        "setting is extrapolated",
+    "elevation_outside_limits": "the elevation lies outside the launcher's limits",
+    "azimuth_outside_limits": "the azimuth lies outside the launcher's limits",
+    "near_unsolved_point": "a neighbouring grid point did not converge or lies outside the limits",
+}
+
+
+@dataclass(frozen=True)
+class TableRow:
+    """One design speed: (d,) relative directions (deg, increasing in [0, 360)), settings and status.
+
+    residual_*: the exact mode's errors at t_e of the final setting (deg), iterations its Newton
+    steps; both None for the note's mode.
+    """
+
+    relative_direction_deg: np.ndarray
+    elevation_deg: np.ndarray
+    azimuth_offset_deg: np.ndarray
+    status: np.ndarray
+    residual_gamma_p_deg: np.ndarray | None = None
+    residual_azimuth_deg: np.ndarray | None = None
+    iterations: np.ndarray | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"relative_direction_deg": self.relative_direction_deg.tolist(),
+                               "elevation_deg": self.elevation_deg.tolist(),
+                               "azimuth_offset_deg": self.azimuth_offset_deg.tolist(),
+                               "status": [STATUS_NAMES[int(s)] for s in self.status]}
+        for key in ("residual_gamma_p_deg", "residual_azimuth_deg", "iterations"):
+            value = getattr(self, key)
+            if value is not None:
+                out[key] = value.tolist()
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TableRow:
+        opt = {k: np.asarray(data[k]) for k in ("residual_gamma_p_deg", "residual_azimuth_deg",
+                                                "iterations") if k in data}
+        return cls(np.asarray(data["relative_direction_deg"], float),
+                   np.asarray(data["elevation_deg"], float),
+                   np.asarray(data["azimuth_offset_deg"], float),
+                   np.array([_STATUS_CODES[s] for s in data["status"]], int), **opt)
+
+
+@dataclass(frozen=True)
+class Setting:
+    """A launcher setting read from a table, with flags (keys of FLAG_TEXT)."""
+
+    launcher_elevation_deg: float
+    launcher_azimuth_deg: float
+    azimuth_offset_deg: float
+    wind_speed_m_s: float
+    wind_from_deg: float
+    relative_wind_direction_deg: float
+    flags: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"launcher_elevation_deg": self.launcher_elevation_deg,
+                "launcher_azimuth_deg": self.launcher_azimuth_deg,
+                "azimuth_offset_deg": self.azimuth_offset_deg,
+                "relative_wind_direction_deg": self.relative_wind_direction_deg,
+                "flags": list(self.flags), "flag_messages": [FLAG_TEXT[f] for f in self.flags]}
+
+
+@dataclass(frozen=True)
+class CompensationTable:
+    """A compensation table with everything needed to reproduce and to use it.
+
+    speeds_m_s: (m,) increasing design speeds, rows: one TableRow per speed; nominal: the target
+    (its azimuth_deg is the Lambda the table was built for; lookups may use any other);
+    limits: the launcher's (min, max) elevation and azimuth, deg, or None when unknown.
+    """
+
+    mode: Literal["paper", "exact"]
+    nominal: Nominal
+    speeds_m_s: np.ndarray
+    rows: list[TableRow]
+    elevation_limits_deg: tuple[float, float] | None = None
+    azimuth_limits_deg: tuple[float, float] | None = None
+    vehicle: dict[str, str] | None = None  # name and content_hash
+    settings: dict[str, Any] = field(default_factory=dict)
+    layers: Layers | None = None
+    design_shape: DesignShape | None = None
+    sensitivity: Sensitivity | None = None
+    runs: list[dict[str, float]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    # -- lookup -----------------------------------------------------------------------------
+    def lookup(self, speed_m_s: float, from_deg: float,
+               firing_azimuth_deg: float | None = None) -> Setting:
+        """The setting for a weighted wind (m/s, FROM deg) at a firing azimuth (default Lambda)."""
+        if not np.isfinite(speed_m_s) or speed_m_s < 0:
+            raise InputError("wind speed", speed_m_s, "a speed of 0 or more")
+        if not np.isfinite(from_deg):
+            raise InputError("wind from", from_deg, "a direction in degrees")
+        lam = self.nominal.azimuth_deg if firing_azimuth_deg is None else float(firing_azimuth_deg)
+        el, az, off, rel, bad, above = self.lookup_many(np.array([speed_m_s]), np.array([from_deg]),
+                                                        lam)
+        flags = []
+        if above[0]:
+            flags.append("wind_above_table")
+        if self.elevation_limits_deg is not None and not _within(el[0], self.elevation_limits_deg):
+            flags.append("elevation_outside_limits")
+        if self.azimuth_limits_deg is not None and not _within_azimuth(az[0], self.azimuth_limits_deg):
+            flags.append("azimuth_outside_limits")
+        if bad[0]:
+            flags.append("near_unsolved_point")
+        return Setting(float(el[0]), float(az[0]), float(off[0]), float(speed_m_s),
+                       float(np.mod(from_deg, 360.0)), float(rel[0]), flags)
+
+    def lookup_many(self, speed_m_s: np.ndarray, from_deg: np.ndarray,
+                    firing_azimuth_deg: float | None = None) -> tuple[np.ndarray, ...]:
+        """Vectorised lookup over (N,) winds. Returns (N,) arrays: elevation, azimuth, azimuth
+        offset, relative direction (deg), a neighbour-not-solved mask and an above-table mask."""
+        lam = self.nominal.azimuth_deg if firing_azimuth_deg is None else float(firing_azimuth_deg)
+        speed = np.asarray(speed_m_s, float)
+        rel = np.mod(lam - np.asarray(from_deg, float), 360.0)
+        m = self.speeds_m_s.size
+        el_rows = np.empty((m + 1, rel.size))
+        off_rows = np.empty((m + 1, rel.size))
+        bad_rows = np.zeros((m + 1, rel.size))
+        el_rows[0], off_rows[0] = self.nominal.elevation_deg, 0.0
+        for i, row in enumerate(self.rows):
+            x = row.relative_direction_deg
+            el_rows[i + 1] = np.interp(rel, x, row.elevation_deg, period=360.0)
+            off_rows[i + 1] = np.interp(rel, x, row.azimuth_offset_deg, period=360.0)
+            bad_rows[i + 1] = np.interp(rel, x, (row.status != STATUS_OK).astype(float), period=360.0)
+        grid = np.concatenate([[0.0], self.speeds_m_s])
+        j = np.clip(np.searchsorted(grid, speed, side="right") - 1, 0, m - 1)
+        w = (speed - grid[j]) / (grid[j + 1] - grid[j])  # > 1 above the table: extrapolation
+        cols = np.arange(rel.size)
+
+        def blend(rows: np.ndarray) -> np.ndarray:
+            return rows[j, cols] + w * (rows[j + 1, cols] - rows[j, cols])
+
+        el = blend(el_rows)
+        off = blend(off_rows)
+        bad = (bad_rows[j, cols] > 0) & (w < 1) | (bad_rows[j + 1, cols] > 0) & (w > 0)
+        above = speed > self.speeds_m_s[-1] * (1 + 1e-9)
+        return el, np.mod(lam + off, 360.0), off, rel, bad, above
+
+    # -- serialisation ----------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT, "mode": self.mode, "vehicle": self.vehicle,
+            "nominal": self.nominal.to_dict(), "speeds_m_s": self.speeds_m_s.tolist(),
+            "rows": [r.to_dict() for r in self.rows],
+            "elevation_limits_deg": list(self.elevation_limits_deg) if self.elevation_limits_deg
+            else None,
+            "azimuth_limits_deg": list(self.azimuth_limits_deg) if self.azimuth_limits_deg else None,
+            "settings": self.settings,
+            "layers": self.layers.to_dict() if self.layers is not None else None,
+            "design_shape": self.design_shape.to_dict() if self.design_shape is not None else None,
+            "sensitivity": self.sensitivity.to_dict() if self.sensitivity is not None else None,
+            "runs": self.runs, "notes": self.notes,
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=1, allow_nan=False)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> CompensationTable:
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            raise InputError("table.format", data.get("format") if isinstance(data, dict) else data,
+                             f"a windcomp table ({FORMAT})")
+        try:
+            return cls(
+                mode=data["mode"], nominal=Nominal.from_dict(data["nominal"]),
+                speeds_m_s=np.asarray(data["speeds_m_s"], float),
+                rows=[TableRow.from_dict(r) for r in data["rows"]],
+                elevation_limits_deg=_pair(data.get("elevation_limits_deg")),
+                azimuth_limits_deg=_pair(data.get("azimuth_limits_deg")),
+                vehicle=data.get("vehicle"), settings=data.get("settings") or {},
+                layers=Layers.from_dict(data["layers"]) if data.get("layers") else None,
+                design_shape=DesignShape.from_dict(data["design_shape"])
+                if data.get("design_shape") else None,
+                sensitivity=Sensitivity.from_dict(data["sensitivity"])
+                if data.get("sensitivity") else None,
+                runs=list(data.get("runs") or []), notes=list(data.get("notes") or []))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError("table", f"incomplete or malformed ({exc})",
+                             "a table written by windcomp table build") from None
+
+    @classmethod
+    def from_json(cls, text: str) -> CompensationTable:
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise InputError("table", f"not JSON ({exc.msg} at line {exc.lineno})",
+                             "a table written by windcomp table build") from None
+        return cls.from_dict(data)
+
+    def unsolved_points(self) -> list[dict[str, Any]]:
+        """Every grid point whose status is not ok: speed, relative direction, status."""
+        out = []
+        for v, row in zip(self.speeds_m_s, self.rows, strict=True):
+            for d, s in zip(row.relative_direction_deg, row.status, strict=True):
+                if s != STATUS_OK:
+                    out.append({"speed_m_s": float(v), "relative_direction_deg": float(d),
+                                "status": STATUS_NAMES[int(s)]})
+        return out
+
+
+def _pair(value: Any) -> tuple[float, float] | None:
+    return None if value is None else (float(value[0]), float(value[1]))
+
+
+def _within(value: float, limits: tuple[float, float]) -> bool:
+    return limits[0] - 1e-9 <= value <= limits[1] + 1e-9
+
+
+def _within_azimuth(azimuth_deg: float, limits: tuple[float, float]) -> bool:
+    lo, hi = limits
+    if hi - lo >= 360.0:
+        return True
+    return float(np.mod(azimuth_deg - lo, 360.0)) <= hi - lo + 1e-9
+
+
+def mirrored_row(half: TableRow) -> TableRow:
+    """A full row from one computed over rel in [0, 180] by the vehicle's mirror symmetry:
+    the setting at -rel has the same elevation and the opposite azimuth offset."""
+    x = half.relative_direction_deg
+    inner = (x > 0) & (x < 180)
+    rel = np.concatenate([x, 360.0 - x[inner][::-1]])
+
+    def both(a: np.ndarray | None, sign: float) -> np.ndarray | None:
+        return None if a is None else np.concatenate([a, sign * a[inner][::-1]])
+
+    return TableRow(rel, both(half.elevation_deg, 1), both(half.azimuth_offset_deg, -1),
+                    both(half.status, 1), both(half.residual_gamma_p_deg, 1),
+                    both(half.residual_azimuth_deg, -1), both(half.iterations, 1))

@@ -1,0 +1,196 @@
+"""Weighting the measured wind (METHOD section 6).
+
+Each layer's wind W_k (from the direction theta_k) becomes the surface speed of the design profile
+that blows that hard over the layer: u_k = W_k / s_k, where s_k is the MEAN of the design shape
+s(h) over the layer. That choice makes the weighting exact for the design profiles themselves:
+a design profile's layer-mean wind is V s_k, so every layer gives back V (for a linear shape it
+is the same as taking s at the layer's middle). The weighted wind is the weighted vector sum
+E = sum w_k u_k sin(theta_k), N = sum w_k u_k cos(theta_k), from atan2(E, N).
+
+A measured profile is reduced to layers by the mean of its wind VECTOR over each layer (exact for
+the piecewise-linear profiles of app.core.wind, sharp edges included).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app.core.units import speed_from_m_s, unit_suffix
+from app.core.vehicle import Vehicle
+from app.core.wind import TOP_OF_MODEL_M, LayerWinds, WindProfile, design_shape_at, speed_direction
+from app.errors import InputError, WindError
+from app.method.sensitivity import Layers, Sensitivity
+
+
+@dataclass(frozen=True)
+class DesignShape:
+    """The design profiles' shape s(h): nodes (m, factor with s(0) = 1), zero above the cut (m)."""
+
+    altitude_m: np.ndarray
+    factor: np.ndarray
+    cut_altitude_m: float
+
+    @classmethod
+    def from_vehicle(cls, vehicle: Vehicle, h_e_m: float | None = None) -> DesignShape:
+        """The vehicle's shape; cut at its cut_altitude, else at h_e_m, else nowhere."""
+        dp = vehicle.wind_analysis.design_profile
+        cut = dp.cut_altitude if dp.cut_altitude is not None else h_e_m
+        return cls(np.asarray(dp.altitude, float), np.asarray(dp.factor, float),
+                   TOP_OF_MODEL_M if cut is None else float(cut))
+
+    def at(self, altitude_m: np.ndarray | float) -> np.ndarray:
+        return design_shape_at(self.altitude_m, self.factor, altitude_m, self.cut_altitude_m)
+
+    def mean_over(self, bottom_m: np.ndarray, top_m: np.ndarray) -> np.ndarray:
+        """(n,) mean of s(h) over each band [bottom, top] (exact: s is piecewise linear)."""
+        return np.array([_band_mean(lambda h: self.at(h), self._nodes(), b, t)
+                         for b, t in zip(np.atleast_1d(bottom_m), np.atleast_1d(top_m), strict=True)])
+
+    def _nodes(self) -> np.ndarray:
+        return np.append(self.altitude_m, self.cut_altitude_m)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"altitude_m": self.altitude_m.tolist(), "factor": self.factor.tolist(),
+                "cut_altitude_m": self.cut_altitude_m}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> DesignShape:
+        return cls(np.asarray(data["altitude_m"], float), np.asarray(data["factor"], float),
+                   float(data["cut_altitude_m"]))
+
+
+def _band_mean(func: Any, nodes: np.ndarray, bottom: float, top: float) -> float:
+    """Mean of a piecewise-linear function over [bottom, top] whose kinks and jumps lie at nodes.
+
+    Between consecutive break points the function is linear, so its mean there is its value at
+    the segment's middle; a jump at a node falls between two segments and is integrated exactly.
+    """
+    if not top > bottom:
+        return float(func(np.array([bottom]))[0])
+    inner = nodes[(nodes > bottom) & (nodes < top)]
+    points = np.unique(np.concatenate([[bottom], inner, [top]]))
+    mids = 0.5 * (points[:-1] + points[1:])
+    return float(np.sum(np.diff(points) * func(mids)) / (top - bottom))
+
+
+@dataclass(frozen=True)
+class LayerContribution:
+    """One layer's part in the weighted wind (heights m, speeds m/s, directions FROM, deg)."""
+
+    bottom_m: float
+    top_m: float
+    weight: float
+    speed_m_s: float
+    from_deg: float
+    shape_factor: float
+    surface_equivalent_m_s: float
+    east_m_s: float  # w u sin(theta): this layer's part of E
+    north_m_s: float  # w u cos(theta): this layer's part of N
+
+    def to_dict(self, unit: str = "m/s") -> dict[str, float]:
+        sfx = unit_suffix(unit)
+        return {"bottom_m": self.bottom_m, "top_m": self.top_m,
+                "bottom_ft": self.bottom_m / 0.3048, "top_ft": self.top_m / 0.3048,
+                "weight": self.weight, f"speed_{sfx}": speed_from_m_s(self.speed_m_s, unit),
+                "from_deg": self.from_deg, "shape_factor": self.shape_factor,
+                f"surface_equivalent_{sfx}": speed_from_m_s(self.surface_equivalent_m_s, unit),
+                f"contribution_east_{sfx}": speed_from_m_s(self.east_m_s, unit),
+                f"contribution_north_{sfx}": speed_from_m_s(self.north_m_s, unit)}
+
+
+@dataclass(frozen=True)
+class WeightedWind:
+    """The weighted wind: surface speed (m/s) and FROM-direction (deg) of the equivalent design
+    profile, each layer's contribution, and flags (readable warnings)."""
+
+    speed_m_s: float
+    from_deg: float
+    layers: list[LayerContribution]
+    flags: list[str] = field(default_factory=list)
+
+    def to_dict(self, unit: str = "m/s") -> dict[str, Any]:
+        return {f"weighted_wind_speed_{unit_suffix(unit)}": speed_from_m_s(self.speed_m_s, unit),
+                "weighted_wind_from_deg": self.from_deg,
+                "layers": [c.to_dict(unit) for c in self.layers], "flags": list(self.flags)}
+
+
+def _combine(layers: Layers, speed_m_s: np.ndarray, from_deg: np.ndarray, shape: DesignShape,
+             flags: list[str]) -> WeightedWind:
+    s_k = shape.mean_over(layers.bottom_m, layers.top_m)
+    if np.any(s_k <= 1e-9):
+        k = int(np.flatnonzero(s_k <= 1e-9)[0])
+        raise InputError(f"layers[{k}]", [layers.bottom_m[k], layers.top_m[k]],
+                         f"layers below the design shape's cut at {shape.cut_altitude_m:.0f} m "
+                         "(the shape is zero in this layer)")
+    u = speed_m_s / s_k
+    theta = np.radians(from_deg)
+    east = layers.weight * u * np.sin(theta)
+    north = layers.weight * u * np.cos(theta)
+    e_sum, n_sum = float(east.sum()), float(north.sum())
+    speed = float(np.hypot(e_sum, n_sum))
+    direction = float(np.mod(np.degrees(np.arctan2(e_sum, n_sum)), 360.0))
+    if layers.coverage < 0.999:
+        flags = [*flags, f"the layers cover {100 * layers.coverage:.1f} % of the sensitivity: "
+                 "the air outside them counts as calm"]
+    parts = [LayerContribution(float(b), float(t), float(w), float(v), float(d), float(s),
+                               float(uu), float(e), float(nn))
+             for b, t, w, v, d, s, uu, e, nn in zip(layers.bottom_m, layers.top_m, layers.weight,
+                                                   speed_m_s, from_deg, s_k, u, east, north,
+                                                   strict=True)]
+    return WeightedWind(speed, direction, parts, flags)
+
+
+def weigh_layers(layer_winds: LayerWinds, layers: Layers, shape: DesignShape,
+                 sensitivity: Sensitivity | None = None) -> WeightedWind:
+    """Weigh one speed and direction per layer (typed by an operator).
+
+    Layer numbers (1 = lowest) address `layers`; bounds that differ from `layers` are weighted as
+    fixed-altitude layers from the sensitivity curve (w = S(bottom) - S(top)), which is then needed.
+    """
+    speed = np.asarray(layer_winds.speed_m_s, float)
+    direction = np.asarray(layer_winds.from_deg, float)
+    if np.any(speed < 0) or not np.all(np.isfinite(speed)) or not np.all(np.isfinite(direction)):
+        raise WindError("layer wind speed", speed.tolist(), "finite speeds of 0 or more")
+    if layer_winds.layer is not None:
+        numbers = np.asarray(layer_winds.layer, int)
+        if sorted(numbers.tolist()) != list(range(1, len(layers) + 1)):
+            raise InputError("layer", numbers.tolist(),
+                             f"each of the layers 1..{len(layers)} exactly once")
+        order = np.argsort(numbers)
+        return _combine(layers, speed[order], direction[order], shape, [])
+    if layer_winds.bottom_m is None or layer_winds.top_m is None:
+        raise InputError("layers", "neither numbers nor bounds", "layer numbers or bounds")
+    bottom = np.asarray(layer_winds.bottom_m, float)
+    top = np.asarray(layer_winds.top_m, float)
+    if np.any(top <= bottom):
+        k = int(np.flatnonzero(top <= bottom)[0])
+        raise InputError(f"layers[{k}].top", top[k], f"a top above the bottom {bottom[k]:.1f} m")
+    if bottom.size == len(layers) and np.allclose(bottom, layers.bottom_m, atol=1.0) and np.allclose(
+            top, layers.top_m, atol=1.0):
+        return _combine(layers, speed, direction, shape, [])
+    if sensitivity is None:
+        raise InputError("layers", "bounds differ from the table's layers",
+                         "the table's layers, or a table that carries the sensitivity curve")
+    s_b, s_t = sensitivity.s_at(bottom), sensitivity.s_at(top)
+    s_b[bottom <= 0] = 1.0
+    own = Layers(bottom, top, s_b - s_t, "fixed")
+    return _combine(own, speed, direction, shape, [])
+
+
+def weigh_profile(profile: WindProfile, layers: Layers, shape: DesignShape) -> WeightedWind:
+    """Weigh a measured profile: the mean wind vector over each layer, then as weigh_layers."""
+    flags = []
+    top = float(layers.top_m.max())
+    if profile.top_m < top and profile.top_m < TOP_OF_MODEL_M:
+        flags.append(f"the wind profile ends at {profile.top_m:.0f} m, below the top layer's "
+                     f"{top:.0f} m: its top wind was held above")
+    north = np.empty(len(layers))
+    east = np.empty(len(layers))
+    for k, (b, t) in enumerate(zip(layers.bottom_m, layers.top_m, strict=True)):
+        north[k] = _band_mean(lambda h: profile.components_at(h)[0], profile.altitude_m, b, t)
+        east[k] = _band_mean(lambda h: profile.components_at(h)[1], profile.altitude_m, b, t)
+    speed, direction = speed_direction(north, east)
+    return _combine(layers, speed, direction, shape, flags)
