@@ -1,0 +1,147 @@
+// Chart drawing with plotly.js (served by the service from the installed plotly package).
+// These functions only draw numbers the service returned; they compute nothing of the method.
+
+const FONT = { family: "DejaVu Sans, Arial, sans-serif", size: 15, color: "#111418" };
+const COLOURS = ["#0b4f9c", "#c2410c", "#1d6b2f", "#7c3aed", "#a3161a", "#0e7490", "#854d0e", "#be185d"];
+const CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
+
+function plotly() {
+  if (!window.Plotly) throw new Error("plotly.js is not loaded (the service serves it at /vendor/plotly.min.js)");
+  return window.Plotly;
+}
+
+function base(title, extra = {}) {
+  return {
+    title: { text: title, font: { size: 17 }, x: 0.02 },
+    font: FONT,
+    margin: { l: 70, r: 20, t: 48, b: 56 },
+    paper_bgcolor: "#ffffff",
+    plot_bgcolor: "#ffffff",
+    legend: { orientation: "h", y: -0.18 },
+    hovermode: "closest",
+    ...extra,
+  };
+}
+
+function axis(text, extra = {}) {
+  return { title: { text }, gridcolor: "#e3e7ec", zerolinecolor: "#9aa5b1", automargin: true, ...extra };
+}
+
+export function draw(el, traces, layout) {
+  el.classList.add("chart");
+  return plotly().react(el, traces, layout, CONFIG).then(() => { el.dataset.drawn = "true"; });
+}
+
+export function purge(el) {
+  if (window.Plotly && el) window.Plotly.purge(el);
+}
+
+/**
+ * The note's Figure 12: launcher elevation and azimuth against wind direction (deg from true
+ * north), one curve per design speed. curves: [{label, direction_deg[], elevation_deg[],
+ * azimuth_deg[]}]; point: {direction_deg, elevation_deg, azimuth_deg, label} or null.
+ */
+export function compensationChart(el, curves, point, {
+  title = "Launcher setting against wind direction", xTitle = "wind from (deg true)", yTitle = "elevation (deg)",
+  y2Title = "azimuth (deg true)",
+} = {}) {
+  const traces = [];
+  curves.forEach((curve, i) => {
+    const colour = COLOURS[i % COLOURS.length];
+    traces.push({ x: curve.direction_deg, y: curve.elevation_deg, name: curve.label, mode: "lines",
+      line: { color: colour, width: 2 }, xaxis: "x", yaxis: "y", legendgroup: curve.label,
+      hovertemplate: `${curve.label}<br>from %{x:.0f} deg: elevation %{y:.2f} deg<extra></extra>` });
+    traces.push({ x: curve.direction_deg, y: curve.azimuth_deg, name: curve.label, mode: "lines",
+      line: { color: colour, width: 2 }, xaxis: "x2", yaxis: "y2", legendgroup: curve.label, showlegend: false,
+      hovertemplate: `${curve.label}<br>from %{x:.0f} deg: azimuth %{y:.2f} deg<extra></extra>` });
+  });
+  if (point) {
+    const marker = { size: 16, color: "#f0b400", symbol: "star", line: { color: "#111418", width: 2 } };
+    traces.push({ x: [point.direction_deg], y: [point.elevation_deg], name: point.label || "operating point",
+      mode: "markers", marker, xaxis: "x", yaxis: "y", legendgroup: "point" });
+    traces.push({ x: [point.direction_deg], y: [point.azimuth_deg], mode: "markers", marker, xaxis: "x2", yaxis: "y2",
+      showlegend: false, legendgroup: "point", name: point.label || "operating point" });
+  }
+  const layout = base(title, {
+    xaxis: axis("", { range: [0, 360], dtick: 45, anchor: "y" }),
+    xaxis2: axis(xTitle, { range: [0, 360], dtick: 45, anchor: "y2", matches: "x" }),
+    yaxis: axis(yTitle, { domain: [0.56, 1], anchor: "x" }),
+    yaxis2: axis(y2Title, { domain: [0, 0.44], anchor: "x2" }),
+    margin: { l: 80, r: 20, t: 48, b: 56 },
+  });
+  return draw(el, traces, layout);
+}
+
+/**
+ * The note's Figure 14: the layers on a logarithmic altitude axis, the measured wind in each
+ * and each layer's contribution to the weighted wind. layers: [{bottom, top, speed, from_deg,
+ * equivalent_speed, contribution_east, contribution_north}] in the display units given; profile (optional): the sounding's
+ * levels {altitude[], speed[]}.
+ */
+export function weightingChart(el, layers, { heightUnit, speedUnit, profile } = {}) {
+  const stepY = [];
+  const stepX = [];
+  const eqX = [];
+  const dirX = [];
+  for (const layer of layers) {
+    const bottom = Math.max(layer.bottom, 1);
+    stepY.push(bottom, layer.top, null);
+    stepX.push(layer.speed, layer.speed, null);
+    eqX.push(layer.equivalent_speed, layer.equivalent_speed, null);
+    dirX.push(layer.from_deg, layer.from_deg, null);
+  }
+  const mids = layers.map((l) => Math.sqrt(Math.max(l.bottom, 1) * l.top));
+  const traces = [
+    { x: stepX, y: stepY, name: `measured wind (${speedUnit})`, mode: "lines", line: { color: COLOURS[0], width: 3 },
+      xaxis: "x", yaxis: "y" },
+  ];
+  if (layers.some((l) => l.equivalent_speed !== undefined && l.equivalent_speed !== null)) {
+    traces.push({ x: eqX, y: stepY, name: `surface-equivalent (${speedUnit})`, mode: "lines",
+      line: { color: COLOURS[1], width: 2, dash: "dash" }, xaxis: "x", yaxis: "y" });
+  }
+  if (profile?.altitude?.length) {
+    traces.push({ x: profile.speed, y: profile.altitude.map((a) => Math.max(a, 1)), name: "sounding levels",
+      mode: "markers", marker: { color: "#6b7280", size: 5 }, xaxis: "x", yaxis: "y" });
+  }
+  traces.push({ x: dirX, y: stepY, name: "direction from (deg)", mode: "lines", line: { color: COLOURS[2], width: 3 },
+    xaxis: "x2", yaxis: "y" });
+  // each layer's part of the weighted wind (east and north components, as the service gives
+  // them) drawn as thick segments at the layer's geometric middle: bars on a logarithmic axis
+  // cannot take a width in data units
+  for (const [key, name, colour] of [["contribution_east", "east part", COLOURS[3]], ["contribution_north", "north part", COLOURS[4]]]) {
+    const cx = [];
+    const cy = [];
+    layers.forEach((l, i) => { cx.push(0, l[key], null); cy.push(mids[i], mids[i], null); });
+    traces.push({ x: cx, y: cy, name: `${name} of the weighted wind (${speedUnit})`, mode: "lines",
+      line: { color: colour, width: key === "contribution_east" ? 9 : 5 }, xaxis: "x3", yaxis: "y" });
+  }
+  const layout = base("Wind weighting by layer", {
+    xaxis: axis(`speed (${speedUnit})`, { domain: [0, 0.4], rangemode: "tozero" }),
+    xaxis2: axis("from (deg true)", { domain: [0.45, 0.7], range: [0, 360], dtick: 90, anchor: "y" }),
+    xaxis3: axis(`layer's part (${speedUnit})`, { domain: [0.75, 1], zeroline: true, anchor: "y" }),
+    yaxis: axis(`altitude above launcher (${heightUnit})`, { type: "log" }),
+    legend: { orientation: "h", y: -0.2 },
+    margin: { l: 80, r: 20, t: 48, b: 90 },
+  });
+  return draw(el, traces, layout);
+}
+
+/** A set of x-y curves in one panel. series: [{label, x[], y[], dash?, mode?}]. */
+export function lineChart(el, series, { title, x, y, xlog = false, ylog = false, markers = null, shapes = [] } = {}) {
+  const traces = series.map((s, i) => ({
+    x: s.x, y: s.y, name: s.label, mode: s.mode || "lines",
+    line: { color: s.colour || COLOURS[i % COLOURS.length], width: 2, dash: s.dash || "solid" },
+    marker: { size: 7 },
+  }));
+  if (markers) traces.push(...markers);
+  const layout = base(title, {
+    xaxis: axis(x, xlog ? { type: "log" } : {}),
+    yaxis: axis(y, ylog ? { type: "log" } : {}),
+    legend: { orientation: "v", x: 1.02, y: 1, xanchor: "left" },
+    margin: { l: 70, r: 10, t: 48, b: 56 },
+    shapes,
+  });
+  return draw(el, traces, layout);
+}
+
+export { COLOURS };

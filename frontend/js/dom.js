@@ -1,0 +1,130 @@
+// Small DOM helpers: build elements without innerHTML (service data is never parsed as HTML),
+// show errors at the fields they name, format numbers with their units.
+
+import { normaliseField } from "./api.js";
+
+/** h("div", {class: "x", onclick: f}, child, "text", [more children]) */
+export function h(tag, attrs = {}, ...children) {
+  const el = document.createElement(tag);
+  for (const [key, value] of Object.entries(attrs || {})) {
+    if (value === undefined || value === null || value === false) continue;
+    if (key.startsWith("on") && typeof value === "function") el.addEventListener(key.slice(2), value);
+    else if (key === "class") el.className = value;
+    else if (key === "dataset") Object.assign(el.dataset, value);
+    else if (key === "value") el.value = value;
+    else el.setAttribute(key, value === true ? "" : value);
+  }
+  append(el, children);
+  return el;
+}
+
+function append(el, children) {
+  for (const child of children) {
+    if (child === undefined || child === null || child === false) continue;
+    if (Array.isArray(child)) append(el, child);
+    else el.append(child instanceof Node ? child : document.createTextNode(String(child)));
+  }
+}
+
+/** A labelled form field; `name` is the service's field path the errors will name. */
+export function field(label, control, { name, unit, hint } = {}) {
+  if (name) control.dataset.field = name;
+  const id = control.id || `f-${Math.random().toString(36).slice(2, 9)}`;
+  control.id = id;
+  return h("div", { class: "field", dataset: { fieldBox: name || "" } },
+    h("label", { for: id }, label, unit ? h("span", { class: "unit" }, ` (${unit})`) : null),
+    control,
+    hint ? h("div", { class: "hint" }, hint) : null);
+}
+
+export function clearErrors(root) {
+  root.querySelectorAll(".field-error").forEach((el) => el.remove());
+  root.querySelectorAll("[aria-invalid]").forEach((el) => el.removeAttribute("aria-invalid"));
+  root.querySelectorAll(".form-errors").forEach((el) => { el.replaceChildren(); el.hidden = true; });
+}
+
+/**
+ * Put each problem's message next to the control whose data-field it names (the deepest control
+ * whose path is a prefix of the problem's field); the rest go to the form's .form-errors box,
+ * each labelled with its field. Returns the number shown at a field.
+ */
+export function showErrors(root, error, { aliases = {}, box = null } = {}) {
+  clearErrors(root);
+  const problems = error.problems?.length ? error.problems : [{ field: "", message: error.message }];
+  const controls = [...root.querySelectorAll("[data-field]")].filter((el) => el.dataset.field);
+  const leftover = [];
+  let placed = 0;
+  for (const problem of problems) {
+    let path = normaliseField(problem.field);
+    for (const [from, to] of Object.entries(aliases)) {
+      if (path === from || path.startsWith(`${from}.`)) path = to + path.slice(from.length);
+    }
+    const target = bestControl(controls, path);
+    if (target) {
+      placed += 1;
+      target.setAttribute("aria-invalid", "true");
+      const box = target.closest(".field, td") || target.parentElement;
+      box.append(h("div", { class: "field-error", role: "alert" }, problem.message));
+    } else {
+      leftover.push(problem);
+    }
+  }
+  if (leftover.length) {
+    box ??= root.querySelector(".form-errors");
+    const items = leftover.map((p) => h("li", {}, p.field ? h("code", {}, p.field) : null,
+      p.field ? " " : null, p.message));
+    if (box) {
+      box.replaceChildren(h("ul", {}, items));
+      box.hidden = false;
+    }
+  }
+  root.querySelector("[aria-invalid='true']")?.focus?.();
+  return placed;
+}
+
+function bestControl(controls, path) {
+  if (!path) return null;
+  let best = null;
+  let bestLength = -1;
+  for (const el of controls) {
+    const name = el.dataset.field;
+    const alternatives = name.split("|");
+    for (const alt of alternatives) {
+      if ((path === alt || path.startsWith(`${alt}.`) || path.startsWith(`${alt}_`)) && alt.length > bestLength) {
+        best = el;
+        bestLength = alt.length;
+      }
+    }
+  }
+  return best;
+}
+
+/** A number with a fixed count of decimals, or an en dash when missing. */
+export function num(value, decimals = 1) {
+  if (value === undefined || value === null || Number.isNaN(Number(value))) return "–";
+  return Number(value).toFixed(decimals);
+}
+
+export function when(iso) {
+  if (!iso) return "–";
+  const date = new Date(iso);
+  if (Number.isNaN(date.getTime())) return String(iso);
+  return date.toISOString().replace("T", " ").replace(/\.\d+Z$/, " UTC").replace(/Z$/, " UTC");
+}
+
+/** Show a message in the page banner (errors that belong to no field). */
+export function banner(message, kind = "error") {
+  const el = document.getElementById("banner");
+  if (!message) { el.hidden = true; el.replaceChildren(); return; }
+  el.className = `banner ${kind}`;
+  el.replaceChildren(h("span", {}, message), h("button", { type: "button", class: "link",
+    onclick: () => banner("") }, "dismiss"));
+  el.hidden = false;
+}
+
+/** Find the value of the first key among `keys` present in obj (API keys carry units). */
+export function pick(obj, ...keys) {
+  if (!obj) return undefined;
+  for (const key of keys) if (obj[key] !== undefined && obj[key] !== null) return obj[key];
+  return undefined;
+}
