@@ -6,6 +6,7 @@ the equations of motion call at every derivative evaluation.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -54,23 +55,25 @@ class AtmosphereTable(NamedTuple):
 
     A uniform table makes the lookup in the equations of motion an index computation rather than
     a search or a power law; both the standard atmosphere and a sounding reduce to it.
+    grid: (3,) height of the first row above the launcher, row spacing, top (held above, with
+    a warning); table: (4, k) temperature K, pressure Pa, density kg/m^3, speed of sound m/s.
     """
 
-    base_m: float  # height of the first row above the launcher
-    step_m: float
-    top_m: float  # above this the top row is held and a warning raised
-    temperature_k: np.ndarray  # (k,)
-    pressure_pa: np.ndarray  # (k,)
-    density_kg_m3: np.ndarray  # (k,)
-    sound_speed_m_s: np.ndarray  # (k,)
+    grid: np.ndarray
+    table: np.ndarray
+
+    @property
+    def top_m(self) -> float:
+        return float(self.grid[2])
 
 
 def _table(base_m: float, top_m: float, temperature: np.ndarray,
            pressure: np.ndarray) -> AtmosphereTable:
-    temperature = np.ascontiguousarray(temperature, dtype=float)
-    pressure = np.ascontiguousarray(pressure, dtype=float)
-    return AtmosphereTable(float(base_m), TABLE_STEP_M, float(top_m), temperature, pressure,
-                           pressure / (R_AIR * temperature), np.sqrt(GAMMA_AIR * R_AIR * temperature))
+    temperature = np.asarray(temperature, dtype=float)
+    pressure = np.asarray(pressure, dtype=float)
+    table = np.stack([temperature, pressure, pressure / (R_AIR * temperature),
+                      np.sqrt(GAMMA_AIR * R_AIR * temperature)])
+    return AtmosphereTable(np.array([base_m, TABLE_STEP_M, top_m]), np.ascontiguousarray(table))
 
 
 def _standard_point(h_geometric_msl: float) -> tuple[float, float]:
@@ -88,8 +91,12 @@ def _standard_point(h_geometric_msl: float) -> tuple[float, float]:
     return temperature, pressure
 
 
+@functools.lru_cache(maxsize=32)
 def standard_atmosphere(launcher_msl_m: float = 0.0) -> AtmosphereTable:
-    """The ICAO standard atmosphere, with the launcher `launcher_msl_m` above mean sea level."""
+    """The ICAO standard atmosphere, with the launcher `launcher_msl_m` above mean sea level.
+
+    Tabulated once per launcher height (the arrays are shared: treat them as read-only).
+    """
     top = STANDARD_TOP_M - launcher_msl_m
     heights = np.arange(-100.0, top + TABLE_STEP_M, TABLE_STEP_M)
     values = np.array([_standard_point(h + launcher_msl_m) for h in heights])
@@ -118,40 +125,31 @@ def sounding_atmosphere(altitude_m: np.ndarray, temperature_k: np.ndarray,
 
 
 @jit
-def air_state(atm: AtmosphereTable, altitude_m: float, out: np.ndarray) -> int:
-    """Fill out[0:4] with temperature K, pressure Pa, density kg/m^3, speed of sound m/s.
-
-    Returns warning flags (FLAG_ABOVE_ATMOSPHERE when the altitude is above the model's top).
-    """
+def air_state(grid: np.ndarray, table: np.ndarray,
+              altitude_m: float) -> tuple[float, float, float, float, int]:
+    """Temperature K, pressure Pa, density kg/m^3, speed of sound m/s at a height above the
+    launcher, and warning flags (FLAG_ABOVE_ATMOSPHERE above the model's top)."""
     flag = 0
     h = altitude_m
-    if h > atm.top_m:
-        h = atm.top_m
+    if h > grid[2]:
+        h = grid[2]
         flag = FLAG_ABOVE_ATMOSPHERE
-    x = (h - atm.base_m) / atm.step_m
-    n = atm.density_kg_m3.shape[0]
-    if x <= 0.0:
-        i = 0
-        w = 0.0
-    else:
-        i = int(x)
-        if i >= n - 1:
-            i = n - 2
-        w = x - i
-        if w > 1.0:
-            w = 1.0
-    out[0] = atm.temperature_k[i] + w * (atm.temperature_k[i + 1] - atm.temperature_k[i])
-    out[1] = atm.pressure_pa[i] + w * (atm.pressure_pa[i + 1] - atm.pressure_pa[i])
-    out[2] = atm.density_kg_m3[i] + w * (atm.density_kg_m3[i + 1] - atm.density_kg_m3[i])
-    out[3] = atm.sound_speed_m_s[i] + w * (atm.sound_speed_m_s[i + 1] - atm.sound_speed_m_s[i])
-    return flag
+    x = (h - grid[0]) / grid[1]
+    n = table.shape[1]
+    i = 0
+    w = 0.0
+    if x > 0.0:
+        i = min(int(x), n - 2)
+        w = min(x - i, 1.0)
+    return (table[0, i] + w * (table[0, i + 1] - table[0, i]),
+            table[1, i] + w * (table[1, i + 1] - table[1, i]),
+            table[2, i] + w * (table[2, i + 1] - table[2, i]),
+            table[3, i] + w * (table[3, i + 1] - table[3, i]), flag)
 
 
 def air_properties(atm: AtmosphereTable, altitude_m: np.ndarray) -> dict[str, np.ndarray]:
     """Vectorised air properties at heights above the launcher (for plots, tests and reports)."""
     heights = np.atleast_1d(np.asarray(altitude_m, dtype=float))
-    values = np.empty((heights.size, 4))
-    for i, h in enumerate(heights):
-        air_state(atm, float(h), values[i])
+    values = np.array([air_state(atm.grid, atm.table, float(h))[:4] for h in heights])
     return {"temperature_k": values[:, 0], "pressure_pa": values[:, 1],
             "density_kg_m3": values[:, 2], "speed_of_sound_m_s": values[:, 3]}

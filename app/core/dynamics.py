@@ -26,8 +26,21 @@ import math
 import numpy as np
 
 from app.core._jit import jit
-from app.core.atmosphere import AtmosphereTable, air_state
-from app.core.vehicle import PackedVehicle
+from app.core.atmosphere import air_state
+from app.core.vehicle import (
+    AREA,
+    C_A,
+    C_N,
+    CG,
+    INVERSE_SQUARE,
+    JET_DAMPING,
+    LENGTH,
+    MASS,
+    PITCH_INERTIA,
+    ROLL_INERTIA,
+    THRUST,
+    X_CP,
+)
 from app.core.wind import wind_at
 
 FLAG_MACH_ABOVE_TABLE = 1
@@ -45,16 +58,17 @@ def time_interval(times: np.ndarray, t: float) -> int:
 
 
 @jit
-def _lerp_time(times: np.ndarray, values: np.ndarray, it: int, t: float) -> float:
-    n = times.shape[0]
+def _lerp_row(tt: np.ndarray, row: int, it: int, t: float) -> float:
+    """Row `row` of the time table at t, interpolated in interval it (held past the end)."""
+    n = tt.shape[1]
     if it >= n - 1:
-        return values[n - 1]
+        return tt[row, n - 1]
     if it < 0:
-        return values[0]
-    dt = times[it + 1] - times[it]
+        return tt[row, 0]
+    dt = tt[0, it + 1] - tt[0, it]
     if dt <= 0.0:
-        return values[it + 1]
-    return values[it] + (t - times[it]) / dt * (values[it + 1] - values[it])
+        return tt[row, it + 1]
+    return tt[row, it] + (t - tt[0, it]) / dt * (tt[row, it + 1] - tt[row, it])
 
 
 @jit
@@ -77,38 +91,32 @@ def _bracket(xs: np.ndarray, x: float) -> tuple[int, float, bool]:
 
 
 @jit
-def _bilinear(tab: np.ndarray, i: int, j: int, wm: float, we: float) -> float:
-    lo = tab[i, j] + we * (tab[i, j + 1] - tab[i, j])
-    hi = tab[i + 1, j] + we * (tab[i + 1, j + 1] - tab[i + 1, j])
+def _bilinear(aero: np.ndarray, c: int, i: int, j: int, wm: float, we: float) -> float:
+    lo = aero[c, i, j] + we * (aero[c, i, j + 1] - aero[c, i, j])
+    hi = aero[c, i + 1, j] + we * (aero[c, i + 1, j + 1] - aero[c, i + 1, j])
     return lo + wm * (hi - lo)
 
 
 @jit
-def _aero(veh: PackedVehicle, mach: float, eta: float) -> tuple[float, float, float, float, int]:
-    """C_N, C_A, x_cp (bilinear over Mach x incidence), C_mq + C_m_etadot (over Mach), flags."""
-    i, wm, above = _bracket(veh.mach, mach)
-    j, we, _ = _bracket(veh.incidence_rad, eta)
-    damp = veh.c_damp[i] + wm * (veh.c_damp[i + 1] - veh.c_damp[i])
-    return (_bilinear(veh.c_n, i, j, wm, we), _bilinear(veh.c_a, i, j, wm, we),
-            _bilinear(veh.x_cp_m, i, j, wm, we), damp, FLAG_MACH_ABOVE_TABLE if above else 0)
+def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, tt: np.ndarray,
+               mach_grid: np.ndarray, eta_grid: np.ndarray, aero: np.ndarray,
+               damping: np.ndarray, params: np.ndarray, atm_grid: np.ndarray,
+               atm_table: np.ndarray, w_alt: np.ndarray, w_north: np.ndarray,
+               w_east: np.ndarray, w_count: int, dydt: np.ndarray, diag: np.ndarray) -> int:
+    """dy/dt at (t, y). Fills diag with Mach, incidence (rad), dynamic pressure. Returns flags.
 
-
-@jit
-def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehicle,
-               atm: AtmosphereTable, w_alt: np.ndarray, w_north: np.ndarray, w_east: np.ndarray,
-               w_count: int, dydt: np.ndarray, diag: np.ndarray, scratch: np.ndarray) -> int:
-    """dy/dt at (t, y). Fills diag with Mach, incidence (rad), dynamic pressure. Returns flags."""
+    tt, mach_grid .. params are the PackedVehicle's arrays; atm_grid, atm_table the
+    AtmosphereTable's; w_* one trajectory's row of a WindBatch.
+    """
     flags = 0
-    if it >= veh.time_s.shape[0] - 1 and t > veh.time_s[veh.time_s.shape[0] - 1]:
+    if it >= tt.shape[1] - 1 and t > tt[0, tt.shape[1] - 1]:
         flags |= FLAG_TIME_BEYOND_TABLES
-    mass = _lerp_time(veh.time_s, veh.mass_kg, it, t)
-    thrust = _lerp_time(veh.time_s, veh.thrust_n, it, t)
+    mass = _lerp_row(tt, MASS, it, t)
+    thrust = _lerp_row(tt, THRUST, it, t)
     altitude = -y[2]
-    flags |= air_state(atm, altitude, scratch)
-    rho = scratch[2]
-    sound = scratch[3]
+    _, _, rho, sound, air_flags = air_state(atm_grid, atm_table, altitude)
     wind_n, wind_e, wind_flags = wind_at(w_alt, w_north, w_east, w_count, altitude)
-    flags |= wind_flags
+    flags |= air_flags | wind_flags
 
     q0, q1, q2, q3 = y[6], y[7], y[8], y[9]
     norm2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
@@ -135,9 +143,13 @@ def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehic
     eta = math.atan2(cross, ub)  # 0..pi, well conditioned near 0 and 180 deg
     mach = speed_air / sound
     qbar = 0.5 * rho * speed_air * speed_air
-    c_n, c_a, x_cp, c_damp, aero_flags = _aero(veh, mach, eta)
-    flags |= aero_flags
-    area = veh.reference_area_m2
+    i, wm, mach_above = _bracket(mach_grid, mach)
+    j, we, _ = _bracket(eta_grid, eta)
+    if mach_above:
+        flags |= FLAG_MACH_ABOVE_TABLE
+    c_n = _bilinear(aero, C_N, i, j, wm, we)
+    c_a = _bilinear(aero, C_A, i, j, wm, we)
+    area = params[AREA]
 
     fx = thrust - qbar * area * c_a
     fy = 0.0
@@ -147,7 +159,7 @@ def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehic
         fy = -normal * vb / cross
         fz = -normal * wb / cross
 
-    if veh.inverse_square_gravity:
+    if params[INVERSE_SQUARE] != 0.0:
         ratio = EARTH_RADIUS_M / (EARTH_RADIUS_M + altitude)
         g = G0 * ratio * ratio
     else:
@@ -183,16 +195,18 @@ def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, veh: PackedVehic
     dydt[8] = 0.5 * (q0 * q - q1 * r + q3 * p)
     dydt[9] = 0.5 * (q0 * r + q1 * q - q2 * p)
 
-    cg = _lerp_time(veh.time_s, veh.cg_m, it, t)
-    ixx = _lerp_time(veh.time_s, veh.roll_inertia, it, t)
-    iyy = _lerp_time(veh.time_s, veh.pitch_inertia, it, t)
-    jet = _lerp_time(veh.time_s, veh.jet_damping, it, t)
+    x_cp = _bilinear(aero, X_CP, i, j, wm, we)
+    c_damp = damping[i] + wm * (damping[i + 1] - damping[i])
+    cg = _lerp_row(tt, CG, it, t)
+    ixx = _lerp_row(tt, ROLL_INERTIA, it, t)
+    iyy = _lerp_row(tt, PITCH_INERTIA, it, t)
+    jet = _lerp_row(tt, JET_DAMPING, it, t)
     arm = x_cp - cg  # positive (restoring) when the centre of pressure is aft of the cg
-    length = veh.reference_length_m
+    length = params[LENGTH]
     # q S l (l / 2V) C = rho V S l^2 C / 4: no division by a vanishing airspeed
-    damping = 0.25 * rho * speed_air * area * length * length * c_damp - jet
-    m_y = arm * fz + damping * q
-    m_z = -arm * fy + damping * r
+    damping_moment = 0.25 * rho * speed_air * area * length * length * c_damp - jet
+    m_y = arm * fz + damping_moment * q
+    m_z = -arm * fy + damping_moment * r
     dydt[10] = 0.0  # roll-symmetric: no roll moment, and Iyy = Izz removes the coupling
     dydt[11] = (m_y - (ixx - iyy) * r * p) / iyy
     dydt[12] = (m_z - (iyy - ixx) * p * q) / iyy

@@ -18,7 +18,7 @@ import numpy as np
 from app.core import angles
 from app.core.atmosphere import FLAG_ABOVE_ATMOSPHERE, AtmosphereTable, standard_atmosphere
 from app.core.dynamics import FLAG_MACH_ABOVE_TABLE, FLAG_TIME_BEYOND_TABLES, N_DIAG, N_STATE
-from app.core.integrate import FLAG_RAIL_STUCK, N_INFO, fly_batch
+from app.core.integrate import FLAG_RAIL_STUCK, N_INFO, fly_batch, fly_serial
 from app.core.reference import fly_one_reference
 from app.core.units import FT
 from app.core.vehicle import Vehicle
@@ -35,6 +35,10 @@ FLAG_TEXT = {
     FLAG_ABOVE_WIND_PROFILE: "altitude above the wind profile's top: its top wind was held",
     FLAG_RAIL_STUCK: "the rocket did not leave the launcher rail",
 }
+
+
+#: batches at least this large fly on numba's thread pool; smaller ones on the calling thread
+PARALLEL_FROM = 4
 
 
 @dataclass(frozen=True)
@@ -211,7 +215,8 @@ def simulate(vehicle: Vehicle, elevation_deg: float | Sequence[float] | np.ndarr
     el_rad, az_rad = np.radians(elevation), np.radians(azimuth)
     if integrator == "fast":
         s = settings or IntegratorSettings()
-        fly_batch(veh, atm, el_rad, az_rad, batch.altitude_m, batch.north_m_s, batch.east_m_s,
+        kernel = fly_batch if n >= PARALLEL_FROM else fly_serial
+        kernel(veh, atm, el_rad, az_rad, batch.altitude_m, batch.north_m_s, batch.east_m_s,
                   batch.count, times, s.rtol, s.max_step_s, s.max_steps, state, diag, info)
     elif integrator == "reference":
         for i in range(n):

@@ -25,7 +25,7 @@ import numpy as np
 from app.core._jit import jit, prange
 from app.core.atmosphere import AtmosphereTable
 from app.core.dynamics import N_DIAG, N_STATE, _fill_initial, derivative, rail_axis, time_interval
-from app.core.vehicle import PackedVehicle
+from app.core.vehicle import CG_HEIGHT, RAIL, PackedVehicle
 
 STATUS_OK, STATUS_GROUND, STATUS_STEPS, STATUS_RAIL, STATUS_NONFINITE = 0, 1, 2, 3, 4
 FLAG_RAIL_STUCK = 16
@@ -52,9 +52,10 @@ _ATOL_SCALE = np.array([10.0, 1.0, 1e-3, 1e-3])
 
 @jit
 def _rk_step(t: float, y: np.ndarray, h: float, k: np.ndarray, on_rail: bool, it: int,
-             veh: PackedVehicle, atm: AtmosphereTable, w_alt: np.ndarray, w_n: np.ndarray,
-             w_e: np.ndarray, w_count: int, y_new: np.ndarray, tmp: np.ndarray,
-             diag: np.ndarray, scratch: np.ndarray) -> int:
+             tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: np.ndarray,
+             damping: np.ndarray, params: np.ndarray, atm_grid: np.ndarray,
+             atm_table: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
+             w_count: int, y_new: np.ndarray, tmp: np.ndarray, diag: np.ndarray) -> int:
     """One Dormand-Prince step from (t, y) with k[0] = f(t, y) given; k[6] = f(t + h, y_new)."""
     flags = 0
     for s in range(1, 7):
@@ -63,8 +64,9 @@ def _rk_step(t: float, y: np.ndarray, h: float, k: np.ndarray, on_rail: bool, it
             for m in range(s):
                 acc += h * _A[s, m] * k[m, j]
             tmp[j] = acc
-        flags |= derivative(t + _C[s] * h, tmp, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
-                            k[s], diag, scratch)
+        flags |= derivative(t + _C[s] * h, tmp, on_rail, it, tt, mach_grid, eta_grid, aero,
+                            damping, params, atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[s],
+                            diag)
     for j in range(N_STATE):
         y_new[j] = tmp[j]  # stage 7 is evaluated at the 5th-order solution (FSAL)
     return flags
@@ -96,19 +98,25 @@ def _error_norm(y: np.ndarray, y_new: np.ndarray, k: np.ndarray, h: float, rtol:
 
 
 @jit
-def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azimuth_rad: float,
-            w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray, w_count: int,
-            out_times: np.ndarray, rtol: float, h_max: float, max_steps: int,
+def fly_one(tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: np.ndarray,
+            damping: np.ndarray, params: np.ndarray, breakpoints: np.ndarray,
+            atm_grid: np.ndarray, atm_table: np.ndarray, elevation_rad: float,
+            azimuth_rad: float, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
+            w_count: int, out_times: np.ndarray, rtol: float, h_max: float, max_steps: int,
             out_state: np.ndarray, out_diag: np.ndarray, info: np.ndarray) -> None:
-    """Fly one trajectory to out_times[-1], filling its rows of the output arrays."""
+    """Fly one trajectory to out_times[-1], filling its rows of the output arrays.
+
+    The vehicle (tt .. params, breakpoints: a PackedVehicle's arrays) and the atmosphere come as
+    plain arrays so that the hot loop reads no tuple attributes (each costs a reference count).
+    """
     y = np.empty(N_STATE)
     y_new = np.empty(N_STATE)
     tmp = np.empty(N_STATE)
     k = np.empty((7, N_STATE))
     diag = np.empty(N_DIAG)
-    scratch = np.empty(10)
     axis = np.empty(3)
-    _fill_initial(elevation_rad, azimuth_rad, veh.cg_height_m, y)
+    rail_length = params[RAIL]
+    _fill_initial(elevation_rad, azimuth_rad, params[CG_HEIGHT], y)
     rail_axis(y, axis)
     start = y[0:3].copy()
     out_state[:, :] = np.nan
@@ -118,7 +126,7 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
     max_eta = 0.0
     rail_exit_t = np.nan
     rail_exit_v = np.nan
-    on_rail = veh.rail_length_m > 0.0
+    on_rail = rail_length > 0.0
     if not on_rail:
         rail_exit_t = 0.0
         rail_exit_v = 0.0
@@ -127,11 +135,12 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
     h = 1e-3
     n_out = out_times.shape[0]
     t_end = out_times[n_out - 1]
-    bp = veh.breakpoints_s
+    bp = breakpoints
     i_bp = 0
     i_out = 0
     while i_out < n_out and out_times[i_out] <= 0.0:  # outputs at t = 0
-        derivative(0.0, y, on_rail, 0, veh, atm, w_alt, w_n, w_e, w_count, k[0], diag, scratch)
+        derivative(0.0, y, on_rail, 0,tt, mach_grid, eta_grid, aero, damping, params,
+            atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[0], diag)
         out_state[i_out, :] = y
         out_diag[i_out, :] = diag
         i_out += 1
@@ -142,9 +151,9 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
         t_stop = out_times[i_out]
         if i_bp < bp.shape[0] and bp[i_bp] < t_stop:
             t_stop = bp[i_bp]
-        it = time_interval(veh.time_s, t)
-        flags |= derivative(t, y, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count, k[0], diag,
-                            scratch)
+        it = time_interval(tt[0], t)
+        flags |= derivative(t, y, on_rail, it,tt, mach_grid, eta_grid, aero, damping, params,
+            atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[0], diag)
         while t < t_stop and status == STATUS_OK:
             if steps >= max_steps:
                 status = STATUS_STEPS
@@ -154,8 +163,8 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
             if h >= t_stop - t:
                 h = t_stop - t
                 last = True
-            step_flags = _rk_step(t, y, h, k, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
-                                  y_new, tmp, diag, scratch)
+            step_flags = _rk_step(t, y, h, k, on_rail, it,tt, mach_grid, eta_grid, aero, damping, params,
+                atm_grid, atm_table, w_alt, w_n, w_e, w_count, y_new, tmp, diag)
             err = _error_norm(y, y_new, k, h, rtol)
             if not math.isfinite(err):
                 if h < 1e-9:
@@ -173,7 +182,7 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
                 travel = 0.0
                 for j in range(3):
                     travel += (y_new[j] - start[j]) * axis[j]
-                if travel >= veh.rail_length_m:
+                if travel >= rail_length:
                     # secant on the step length for travel == rail length
                     h_lo, s_lo = 0.0, 0.0
                     for j in range(3):
@@ -181,14 +190,14 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
                     h_hi, s_hi = h, travel
                     h_try = h
                     for _ in range(40):
-                        h_try = h_lo + (veh.rail_length_m - s_lo) * (h_hi - h_lo) / (s_hi - s_lo)
-                        _rk_step(t, y, h_try, k, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count,
-                                 y_new, tmp, diag, scratch)
+                        h_try = h_lo + (rail_length - s_lo) * (h_hi - h_lo) / (s_hi - s_lo)
+                        _rk_step(t, y, h_try, k, on_rail, it,tt, mach_grid, eta_grid, aero, damping, params,
+                            atm_grid, atm_table, w_alt, w_n, w_e, w_count, y_new, tmp, diag)
                         s_try = 0.0
                         for j in range(3):
                             s_try += (y_new[j] - start[j]) * axis[j]
-                        miss = s_try - veh.rail_length_m
-                        if abs(miss) < 1e-10 * (1.0 + veh.rail_length_m):
+                        miss = s_try - rail_length
+                        if abs(miss) < 1e-10 * (1.0 + rail_length):
                             break
                         if miss > 0:
                             h_hi, s_hi = h_try, s_try
@@ -207,8 +216,8 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
                 on_rail = False
                 rail_exit_t = t
                 rail_exit_v = math.sqrt(y[3] ** 2 + y[4] ** 2 + y[5] ** 2)
-                flags |= derivative(t, y, on_rail, it, veh, atm, w_alt, w_n, w_e, w_count, k[0],
-                                    diag, scratch)
+                flags |= derivative(t, y, on_rail, it,tt, mach_grid, eta_grid, aero, damping, params,
+                    atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[0], diag)
                 h = min(h, 1e-3)
             else:
                 for j in range(N_STATE):
@@ -224,9 +233,9 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
         if status != STATUS_OK:
             break
         if t >= out_times[i_out]:
-            it_out = time_interval(veh.time_s, t)
-            derivative(t, y, on_rail, it_out, veh, atm, w_alt, w_n, w_e, w_count, tmp, diag,
-                       scratch)
+            it_out = time_interval(tt[0], t)
+            derivative(t, y, on_rail, it_out,tt, mach_grid, eta_grid, aero, damping, params,
+                atm_grid, atm_table, w_alt, w_n, w_e, w_count, tmp, diag)
             out_state[i_out, :] = y
             out_diag[i_out, :] = diag
             i_out += 1
@@ -241,13 +250,22 @@ def fly_one(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: float, azim
     info[5] = steps
 
 
-@jit(parallel=True)
-def fly_batch(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
+def _fly_many(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
               azimuth_rad: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
               w_count: np.ndarray, out_times: np.ndarray, rtol: float, h_max: float,
               max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
               info: np.ndarray) -> None:
-    """Fly n trajectories in parallel (see the module docstring for the arrays)."""
+    """Fly n trajectories (see the module docstring for the arrays)."""
+    tt, mach_grid, eta_grid, aero = veh.time_table, veh.mach, veh.incidence_rad, veh.aero
+    damping, params, breakpoints = veh.damping, veh.params, veh.breakpoints_s
+    atm_grid, atm_table = atm.grid, atm.table
     for i in prange(elevation_rad.shape[0]):
-        fly_one(veh, atm, elevation_rad[i], azimuth_rad[i], w_alt[i], w_n[i], w_e[i], w_count[i],
+        fly_one(tt, mach_grid, eta_grid, aero, damping, params, breakpoints, atm_grid, atm_table,
+                elevation_rad[i], azimuth_rad[i], w_alt[i], w_n[i], w_e[i], w_count[i],
                 out_times, rtol, h_max, max_steps, out_state[i], out_diag[i], info[i])
+
+
+#: parallel over trajectories on numba's thread pool
+fly_batch = jit(parallel=True)(_fly_many)
+#: the same on the calling thread: for a few trajectories, where waking the pool costs more
+fly_serial = jit(_fly_many)

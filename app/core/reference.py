@@ -27,10 +27,11 @@ def fly_one_reference(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: f
                       out_diag: np.ndarray, info: np.ndarray, rtol: float = REFERENCE_RTOL) -> None:
     """Fly one trajectory with DOP853 (same outputs as the fast kernel's fly_one)."""
     y = initial_state(elevation_rad, azimuth_rad, veh.cg_height_m)
+    model = (veh.time_table, veh.mach, veh.incidence_rad, veh.aero, veh.damping, veh.params,
+             atm.grid, atm.table, w_alt, w_n, w_e, w_count)
     axis = np.empty(3)
     rail_axis(y, axis)
     start = y[:3].copy()
-    scratch = np.empty(10)
     diag = np.empty(N_DIAG)
     flags = 0
     max_eta = 0.0
@@ -42,8 +43,7 @@ def fly_one_reference(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: f
     def rhs(t: float, state: np.ndarray, rail: bool, it: int) -> np.ndarray:
         nonlocal flags
         out = np.empty(N_STATE)
-        flags |= derivative(t, state, rail, it, veh, atm, w_alt, w_n, w_e, w_count, out, diag,
-                            scratch)
+        flags |= derivative(t, state, rail, it, *model, out, diag)
         return out
 
     def evaluate(t: float, state: np.ndarray) -> np.ndarray:

@@ -362,59 +362,64 @@ def check_physical(v: Vehicle) -> list[tuple[str, Any, str]]:
 
 
 # -- packing for the kernels ------------------------------------------------------------------
-class PackedVehicle(NamedTuple):
-    """The vehicle as arrays for the compiled equations of motion (SI, radians)."""
+# rows of PackedVehicle.time_table and entries of PackedVehicle.params
+TIME, MASS, CG, ROLL_INERTIA, PITCH_INERTIA, THRUST, JET_DAMPING = range(7)
+AREA, LENGTH, RAIL, CG_HEIGHT, INVERSE_SQUARE = range(5)
+C_N, C_A, X_CP = range(3)
 
-    time_s: np.ndarray  # (n,) absolute times; a repeated time is a stage change
-    mass_kg: np.ndarray
-    cg_m: np.ndarray
-    roll_inertia: np.ndarray
-    pitch_inertia: np.ndarray
-    thrust_n: np.ndarray
-    jet_damping: np.ndarray
-    mach: np.ndarray  # (m,)
-    incidence_rad: np.ndarray  # (k,)
-    c_n: np.ndarray  # (m, k)
-    c_a: np.ndarray  # (m, k)
-    x_cp_m: np.ndarray  # (m, k)
-    c_damp: np.ndarray  # (m,) C_mq + C_m_etadot
-    reference_area_m2: float
-    reference_length_m: float
-    rail_length_m: float
-    cg_height_m: float
-    inverse_square_gravity: bool
+
+class PackedVehicle(NamedTuple):
+    """The vehicle as a few plain arrays for the compiled equations of motion (SI, radians).
+
+    Few arrays rather than many named ones on purpose: the kernels take them as arguments, and
+    every attribute read of a tuple of arrays in compiled code costs a reference count.
+    """
+
+    time_table: np.ndarray  # (7, n) rows TIME..JET_DAMPING; a repeated time is a stage change
+    mach: np.ndarray  # (m,) from 0
+    incidence_rad: np.ndarray  # (k,) 0..pi
+    aero: np.ndarray  # (3, m, k) C_N, C_A, x_cp (m from the nose)
+    damping: np.ndarray  # (m,) C_mq + C_m_etadot
+    params: np.ndarray  # (5,) reference area, reference length, rail length, cg height, 1/r^2 flag
     breakpoints_s: np.ndarray  # times where the tables have kinks or jumps
+
+    @property
+    def time_s(self) -> np.ndarray:
+        return self.time_table[TIME]
+
+    @property
+    def mass_kg(self) -> np.ndarray:
+        return self.time_table[MASS]
+
+    @property
+    def rail_length_m(self) -> float:
+        return float(self.params[RAIL])
+
+    @property
+    def cg_height_m(self) -> float:
+        return float(self.params[CG_HEIGHT])
 
 
 def pack(v: Vehicle) -> PackedVehicle:
     """Concatenate the stages over absolute time and pack the aerodynamic tables."""
-    cols: dict[str, list[float]] = {k: [] for k in
-                                    ("t", "m", "cg", "ixx", "iyy", "thrust", "jd")}
+    rows: list[tuple[float, ...]] = []
     for k, st in enumerate(v.stages):
         jd = st.jet_damping or [0.0] * len(st.time_s)
-        rows = list(zip(st.time_s, st.mass, st.cg_from_nose, st.roll_inertia, st.pitch_inertia,
-                        st.thrust, jd, strict=True))
-        for row in rows:
-            for key, value in zip(cols, (st.ignition_time_s + row[0], *row[1:]), strict=True):
-                cols[key].append(value)
+        stage_rows = [(st.ignition_time_s + r[0], *r[1:]) for r in zip(
+            st.time_s, st.mass, st.cg_from_nose, st.roll_inertia, st.pitch_inertia, st.thrust, jd,
+            strict=True)]
+        rows += stage_rows
         if k + 1 < len(v.stages):
             # hold this stage's last values until the next ignition, so the jump is exact there
-            t_next = v.stages[k + 1].ignition_time_s
-            last = rows[-1]
-            for key, value in zip(cols, (t_next, *last[1:]), strict=True):
-                cols[key].append(value)
+            rows.append((v.stages[k + 1].ignition_time_s, *stage_rows[-1][1:]))
+    table = np.ascontiguousarray(np.array(rows, dtype=float).T)
     a = v.aerodynamics
-    damp = np.asarray(a.pitch_damping) + np.asarray(a.pitch_damping_etadot or 0.0)
-    times = np.asarray(cols["t"])
-    return PackedVehicle(
-        time_s=times, mass_kg=np.asarray(cols["m"]), cg_m=np.asarray(cols["cg"]),
-        roll_inertia=np.asarray(cols["ixx"]), pitch_inertia=np.asarray(cols["iyy"]),
-        thrust_n=np.asarray(cols["thrust"]), jet_damping=np.asarray(cols["jd"]),
-        mach=np.asarray(a.mach, dtype=float), incidence_rad=np.radians(a.incidence_deg),
-        c_n=np.asarray(a.normal_force, dtype=float), c_a=np.asarray(a.axial_force, dtype=float),
-        x_cp_m=np.asarray(a.center_of_pressure, dtype=float), c_damp=damp.astype(float),
-        reference_area_m2=float(v.reference_area), reference_length_m=float(v.reference_length),
-        rail_length_m=float(v.launcher.rail_length), cg_height_m=float(v.launcher.cg_height),
-        inverse_square_gravity=v.gravity == "inverse-square",
-        breakpoints_s=np.unique(times),
-    )
+    damp = np.asarray(a.pitch_damping, dtype=float) + np.asarray(a.pitch_damping_etadot or 0.0)
+    aero = np.ascontiguousarray(np.stack([np.asarray(a.normal_force, dtype=float),
+                                          np.asarray(a.axial_force, dtype=float),
+                                          np.asarray(a.center_of_pressure, dtype=float)]))
+    params = np.array([v.reference_area, v.reference_length, v.launcher.rail_length,
+                       v.launcher.cg_height, 1.0 if v.gravity == "inverse-square" else 0.0])
+    return PackedVehicle(table, np.asarray(a.mach, dtype=float),
+                         np.radians(np.asarray(a.incidence_deg, dtype=float)), aero,
+                         np.ascontiguousarray(damp), params, np.unique(table[TIME]))
