@@ -1,0 +1,33 @@
+"""GET /api/health (no token needed: container health checks call it) and GET /api/me."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter
+from sqlalchemy import text
+
+from app.api.deps import StateDep, ViewerDep
+from app.api.schemas import DatabaseHealth, HealthPublic, MePublic
+
+router = APIRouter(prefix="/api", tags=["health"])
+
+
+@router.get("/health", response_model=HealthPublic)
+def health(state: StateDep) -> HealthPublic:
+    """Is the service up: the database answers and the worker pool has workers."""
+    kind = state.engine.dialect.name
+    try:
+        with state.engine.connect() as conn:
+            revision = conn.execute(text("SELECT version_num FROM alembic_version")).scalar()
+        database = DatabaseHealth(status="ok", kind=kind, revision=revision)
+    except Exception as exc:  # reporting the failure is the point of this route
+        database = DatabaseHealth(status="unreachable", kind=kind, detail=str(exc)[:300])
+    pool = state.runner.executor.health()
+    ok = database.status == "ok" and pool.get("status") == "ok"
+    return HealthPublic(status="ok" if ok else "degraded", version="0.1.0", database=database,
+                        worker_pool=pool)
+
+
+@router.get("/me", response_model=MePublic, tags=["tokens"])
+def me(principal: ViewerDep) -> MePublic:
+    """The caller's token name and role (the console shows what the user may do)."""
+    return MePublic(name=principal.name, role=principal.role)  # type: ignore[arg-type]

@@ -1,0 +1,32 @@
+"""Tokens (admin only): create (the plain token is returned once), list, revoke."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, status
+
+from app.api.deps import AdminDep, SessionDep
+from app.api.schemas import TokenCreate, TokenCreated, TokenPublic
+from app.db.repositories import ConflictError, tokens
+
+router = APIRouter(prefix="/api/tokens", tags=["tokens"])
+
+
+@router.get("", response_model=list[TokenPublic])
+def list_tokens(_admin: AdminDep, session: SessionDep) -> list[TokenPublic]:
+    return [TokenPublic.model_validate(t) for t in tokens.list_all(session)]
+
+
+@router.post("", response_model=TokenCreated, status_code=status.HTTP_201_CREATED)
+def create_token(body: TokenCreate, _admin: AdminDep, session: SessionDep) -> TokenCreated:
+    row, plain = tokens.create(session, body.name, body.role)
+    session.flush()
+    return TokenCreated(**TokenPublic.model_validate(row).model_dump(), token=plain)
+
+
+@router.delete("/{token_id}", response_model=TokenPublic)
+def revoke_token(token_id: int, admin: AdminDep, session: SessionDep) -> TokenPublic:
+    """Revoke a token; it stops working at once. An admin cannot revoke the token it is using."""
+    row = next((t for t in tokens.list_all(session) if t.id == token_id), None)
+    if row is not None and row.name == admin.name and row.revoked_at is None:
+        raise ConflictError("this is the token of the current request; revoke it with another admin token")
+    return TokenPublic.model_validate(tokens.revoke(session, token_id))

@@ -1,0 +1,134 @@
+"""Request and response bodies, one family per resource (XCreate in, XPublic out). JSON keys carry
+their units (_deg, _m, _m_s, _s); time stamps are UTC ISO 8601."""
+
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Role = Literal["viewer", "operator", "engineer", "admin"]
+JobStatus = Literal["queued", "running", "succeeded", "failed", "cancelled"]
+
+
+class _Out(BaseModel):
+    model_config = ConfigDict(from_attributes=True)
+
+
+# -- health and identity -----------------------------------------------------------------------
+class DatabaseHealth(BaseModel):
+    status: Literal["ok", "unreachable"]
+    kind: str = Field(description="sqlite or postgresql")
+    revision: str | None = Field(None, description="the applied migration")
+    detail: str | None = None
+
+
+class HealthPublic(BaseModel):
+    status: Literal["ok", "degraded"]
+    version: str
+    database: DatabaseHealth
+    worker_pool: dict[str, Any] = Field(description="kind (process|dask|inline), status, workers")
+
+
+class MePublic(BaseModel):
+    name: str
+    role: Role
+
+
+# -- tokens ------------------------------------------------------------------------------------
+class TokenCreate(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.@-]+$",
+                      description="who or what uses the token (shown in the launch log)")
+    role: Role
+
+
+class TokenPublic(_Out):
+    id: int
+    name: str
+    role: Role
+    created_at: datetime
+    revoked_at: datetime | None
+
+
+class TokenCreated(TokenPublic):
+    token: str = Field(description="the bearer token; shown only in this answer")
+
+
+# -- vehicles ----------------------------------------------------------------------------------
+class VehicleSummary(_Out):
+    name: str
+    version: int = Field(description="this version's number (1, 2, ...)")
+    versions: int = Field(description="how many versions the vehicle has")
+    description: str
+    content_hash: str = Field(description="SHA-256 of the SI definition")
+    source: str = Field(description="bundled or api")
+    created_at: datetime
+    created_by: str
+
+
+class VehiclePublic(VehicleSummary):
+    latest_version: int
+    definition: dict[str, Any] = Field(description="the validated vehicle, SI units")
+
+
+# -- jobs --------------------------------------------------------------------------------------
+class JobPublic(_Out):
+    id: str
+    kind: str = Field(description="table, sensitivity, direct or checks")
+    status: JobStatus
+    progress: float = Field(description="0..1")
+    message: str
+    params: dict[str, Any]
+    result: dict[str, Any] | None = Field(description="for a table job: {table_id}")
+    error: dict[str, Any] | None
+    attempt: int = Field(description="how many times the job was started (restarts add one)")
+    created_at: datetime
+    started_at: datetime | None
+    finished_at: datetime | None
+    created_by: str
+
+
+class JobAccepted(BaseModel):
+    job_id: str | None = Field(description="poll GET /api/jobs/{job_id}")
+    status: JobStatus
+    reused: Literal["no", "running job", "stored table"] = "no"
+    table_id: int | None = Field(None, description="set when a stored table answers the request")
+
+
+# -- soundings ---------------------------------------------------------------------------------
+class SoundingLevelIn(BaseModel):
+    """One level typed or sent by a program; heights above the launcher."""
+
+    model_config = ConfigDict(extra="forbid")
+    altitude_m: float = Field(description="height above the launcher, m")
+    speed_m_s: float | None = Field(None, ge=0, description="wind speed, m/s")
+    from_deg: float | None = Field(None, description="direction the wind blows FROM, deg from north")
+    temperature_k: float | None = Field(None, gt=0)
+    pressure_pa: float | None = Field(None, gt=0)
+
+
+class SoundingCreate(BaseModel):
+    """A sounding as JSON levels (the alternative to a multipart file upload)."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: str = Field("levels.json", max_length=255, description="a name for the launch log")
+    station: str | None = Field(None, max_length=100)
+    time: str | None = Field(None, max_length=40, description="release time, ISO 8601")
+    launcher_elevation_m: float | None = Field(None, description="launcher height above sea level, m")
+    levels: list[SoundingLevelIn] = Field(min_length=1, max_length=100_000)
+
+
+class SoundingSummary(_Out):
+    id: int
+    filename: str
+    format: str
+    original_sha256: str
+    warnings: list[str]
+    created_at: datetime
+    created_by: str
+
+
+class SoundingPublic(SoundingSummary):
+    profile: dict[str, Any] = Field(description="the parsed levels (SI; see Sounding.to_dict)")

@@ -1,0 +1,26 @@
+"""What the running service holds: settings, the database, the executor and the job runner. Built by
+app.main's lifespan and kept on app.state.windcomp."""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass, field
+from typing import Any
+
+from sqlalchemy import Engine
+from sqlalchemy.orm import Session, sessionmaker
+
+from app.config import Settings
+from app.jobs.runner import JobRunner
+
+
+@dataclass
+class AppState:
+    settings: Settings
+    engine: Engine
+    sessions: sessionmaker[Session]
+    runner: JobRunner
+    database_url: str
+    #: parsed tables by id; a stored table never changes, so this cache needs no invalidation
+    table_cache: dict[int, Any] = field(default_factory=dict)
+    table_cache_lock: threading.Lock = field(default_factory=threading.Lock)

@@ -1,0 +1,88 @@
+"""`windcomp serve`: the service with its console; `windcomp token ...`: API tokens by hand."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from app.cli import cli
+from app.config import Settings
+
+token_cli = typer.Typer(help="API tokens (straight in the database named by WINDCOMP_DATABASE_URL).",
+                        no_args_is_help=True)
+cli.add_typer(token_cli, name="token")
+
+
+@cli.command()
+def serve(host: Annotated[str, typer.Option(help="address to listen on")] = "127.0.0.1",
+          port: Annotated[int, typer.Option(help="TCP port")] = 8000,
+          workers: Annotated[int | None, typer.Option(help="processes of the job pool")] = None) -> None:
+    """Start the API, the console (at /) and the job pool. Settings come from WINDCOMP_* variables."""
+    import uvicorn
+
+    from app.main import create_app
+
+    settings = Settings()
+    if workers is not None:
+        settings = settings.model_copy(update={"workers": workers})
+    typer.echo(f"windcomp: console and API on http://{host}:{port}/  (API docs at /docs)", err=True)
+    uvicorn.run(create_app(settings), host=host, port=port, log_level="info", access_log=False)
+
+
+def _sessions():  # type: ignore[no-untyped-def]
+    from app.db.engine import make_engine, make_sessionmaker
+    from app.db.migrate import upgrade_to_head
+
+    settings = Settings()
+    if settings.is_embedded:
+        settings.data_dir.mkdir(parents=True, exist_ok=True)
+    engine = make_engine(settings.resolved_database_url())
+    upgrade_to_head(engine)
+    return make_sessionmaker(engine)
+
+
+@token_cli.command("create")
+def token_create(name: Annotated[str, typer.Option(help="who uses the token")],
+                 role: Annotated[str, typer.Option(help="viewer, operator, engineer or admin")]) -> None:
+    """Make a token and print it (only now: the database keeps only its hash)."""
+    from app.db.engine import session_scope
+    from app.db.repositories import ConflictError, tokens
+
+    if role not in tokens.ROLES:
+        typer.echo(f"error: role = {role!r}: one of {', '.join(tokens.ROLES)}", err=True)
+        raise typer.Exit(2)
+    try:
+        with session_scope(_sessions()) as session:
+            _row, plain = tokens.create(session, name, role)
+    except ConflictError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
+    typer.echo(plain)
+
+
+@token_cli.command("list")
+def token_list() -> None:
+    """List tokens (names, roles, revoked or not; never the tokens themselves)."""
+    from app.db.engine import session_scope
+    from app.db.repositories import tokens
+
+    with session_scope(_sessions()) as session:
+        for row in tokens.list_all(session):
+            state = f"revoked {row.revoked_at:%Y-%m-%d %H:%M}" if row.revoked_at else "active"
+            typer.echo(f"{row.id:4d}  {row.name:30s} {row.role:9s} {state}")
+
+
+@token_cli.command("revoke")
+def token_revoke(token_id: Annotated[int, typer.Argument(help="id from `windcomp token list`")]) -> None:
+    """Revoke a token; it stops working at once."""
+    from app.db.engine import session_scope
+    from app.db.repositories import ConflictError, NotFoundError, tokens
+
+    try:
+        with session_scope(_sessions()) as session:
+            tokens.revoke(session, token_id)
+    except (ConflictError, NotFoundError) as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
+    typer.echo(f"token {token_id} revoked")

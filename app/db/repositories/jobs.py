@@ -1,0 +1,126 @@
+"""Jobs: queued -> running -> succeeded | failed | cancelled.
+
+Every write by a worker is conditional on the job's `attempt`: after a restart has started a job
+again, a run left over from before (a Dask worker that kept going) finds its attempt superseded and
+stops instead of overwriting the new run's state.
+"""
+
+from __future__ import annotations
+
+import uuid
+from typing import Any
+
+from sqlalchemy import select, update
+from sqlalchemy.orm import Session
+
+from app.db.models import JobRecord, utcnow
+from app.db.repositories import ConflictError, NotFoundError
+
+ACTIVE = ("queued", "running")
+FINISHED = ("succeeded", "failed", "cancelled")
+
+
+def create(session: Session, kind: str, params: dict[str, Any], request_key: str,
+           created_by: str) -> JobRecord:
+    row = JobRecord(id=uuid.uuid4().hex, kind=kind, status="queued", progress=0.0, message="queued",
+                    params=params, request_key=request_key, attempt=1, created_by=created_by)
+    session.add(row)
+    session.flush()
+    return row
+
+
+def get(session: Session, job_id: str) -> JobRecord:
+    row = session.get(JobRecord, job_id)
+    if row is None:
+        raise NotFoundError("job", job_id)
+    return row
+
+
+def find_active(session: Session, request_key: str) -> JobRecord | None:
+    """A queued or running job for the same request (an identical request reuses it)."""
+    stmt = (select(JobRecord).where(JobRecord.request_key == request_key, JobRecord.status.in_(ACTIVE))
+            .order_by(JobRecord.created_at.desc()).limit(1))
+    return session.scalars(stmt).first()
+
+
+def list_recent(session: Session, limit: int = 50, status: str | None = None) -> list[JobRecord]:
+    stmt = select(JobRecord).order_by(JobRecord.created_at.desc()).limit(limit)
+    if status is not None:
+        stmt = stmt.where(JobRecord.status == status)
+    return list(session.scalars(stmt))
+
+
+def unfinished(session: Session) -> list[JobRecord]:
+    stmt = select(JobRecord).where(JobRecord.status.in_(ACTIVE)).order_by(JobRecord.created_at)
+    return list(session.scalars(stmt))
+
+
+def start(session: Session, job_id: str, attempt: int) -> bool:
+    """queued -> running for this attempt; False if the job was cancelled or superseded meanwhile."""
+    now = utcnow()
+    result = session.execute(
+        update(JobRecord).where(JobRecord.id == job_id, JobRecord.attempt == attempt,
+                                JobRecord.status == "queued")
+        .values(status="running", started_at=now, heartbeat_at=now, message="started"))
+    return result.rowcount == 1
+
+
+def report(session: Session, job_id: str, attempt: int, progress: float, message: str) -> bool:
+    """Store progress of a running attempt; False if it is no longer running (cancelled, superseded)."""
+    result = session.execute(
+        update(JobRecord).where(JobRecord.id == job_id, JobRecord.attempt == attempt,
+                                JobRecord.status == "running")
+        .values(progress=progress, message=message[:500], heartbeat_at=utcnow()))
+    return result.rowcount == 1
+
+
+def still_wanted(session: Session, job_id: str, attempt: int) -> bool:
+    """True while this attempt owns a running job (polled by the cancel callback)."""
+    row = session.execute(select(JobRecord.status, JobRecord.attempt).where(JobRecord.id == job_id)).first()
+    return row is not None and row.status == "running" and row.attempt == attempt
+
+
+def finish(session: Session, job_id: str, attempt: int, status: str, *, message: str,
+           result: dict[str, Any] | None = None, error: dict[str, Any] | None = None) -> bool:
+    """running (or queued) -> a final status for this attempt; False if someone else finished it."""
+    assert status in FINISHED
+    values: dict[str, Any] = {"status": status, "message": message[:500], "finished_at": utcnow(),
+                              "result": result, "error": error}
+    if status == "succeeded":
+        values["progress"] = 1.0
+    updated = session.execute(
+        update(JobRecord).where(JobRecord.id == job_id, JobRecord.attempt == attempt,
+                                JobRecord.status.in_(ACTIVE)).values(**values))
+    return updated.rowcount == 1
+
+
+def cancel(session: Session, job_id: str, by: str) -> JobRecord:
+    """Mark a queued or running job cancelled (its worker sees it at the next progress poll)."""
+    row = get(session, job_id)
+    if row.status in FINISHED:
+        raise ConflictError(f"job {job_id} has {row.status} already; only queued or running jobs can be "
+                       "cancelled")
+    session.execute(update(JobRecord).where(JobRecord.id == job_id, JobRecord.status.in_(ACTIVE))
+                    .values(status="cancelled", message=f"cancelled by {by}", finished_at=utcnow()))
+    session.refresh(row)
+    return row
+
+
+def restart(session: Session, job_id: str, reason: str) -> JobRecord:
+    """Queue an interrupted job again under a new attempt number."""
+    row = get(session, job_id)
+    row.attempt += 1
+    row.status = "queued"
+    row.progress = 0.0
+    row.message = reason
+    row.started_at = None
+    row.heartbeat_at = None
+    session.flush()
+    return row
+
+
+def fail(session: Session, job_id: str, reason: str) -> None:
+    """Fail an unfinished job whatever its attempt (restart recovery, a crashed worker)."""
+    session.execute(update(JobRecord).where(JobRecord.id == job_id, JobRecord.status.in_(ACTIVE))
+                    .values(status="failed", message=reason[:500], finished_at=utcnow(),
+                            error={"message": reason}))

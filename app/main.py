@@ -1,0 +1,106 @@
+"""The service: create_app(settings) builds the FastAPI app; its lifespan opens the database,
+applies the migrations, installs the first admin token and the bundled vehicles, starts the
+executor and recovers the jobs a previous run left unfinished.
+
+The console (frontend/) is served at /, and plotly.js from the installed plotly package at
+/vendor/plotly.min.js (no CDN: the range network may have no internet)."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from pathlib import Path
+
+from fastapi import FastAPI
+from fastapi.responses import FileResponse, HTMLResponse
+from fastapi.staticfiles import StaticFiles
+
+from app.api.errors import install_error_handlers
+from app.api.routes import ROUTERS
+from app.api.state import AppState
+from app.config import Settings
+from app.db.bootstrap import ensure_admin_token, load_bundled_vehicles
+from app.db.engine import make_engine, make_sessionmaker, session_scope
+from app.db.migrate import upgrade_to_head
+from app.jobs.executors import make_executor
+from app.jobs.runner import JobRunner
+
+log = logging.getLogger("windcomp")
+
+
+def plotly_js_path() -> Path:
+    import plotly
+
+    return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+
+
+def _announce_token(token: str) -> None:
+    # Printed once, to stderr (not to logs that may be shipped elsewhere).
+    print(f"\nwindcomp: first start, admin token (shown only now; keep it):\n    {token}\n",
+          file=sys.stderr, flush=True)
+
+
+def start_state(settings: Settings) -> AppState:
+    """Open the database (migrated, bootstrapped) and start the executor and the job runner."""
+    if settings.is_embedded:
+        settings.data_dir.mkdir(parents=True, exist_ok=True)
+    url = settings.resolved_database_url()
+    engine = make_engine(url)
+    upgrade_to_head(engine)
+    sessions = make_sessionmaker(engine)
+    with session_scope(sessions) as session:
+        given = settings.admin_token.get_secret_value() if settings.admin_token else None
+        ensure_admin_token(session, given=given, embedded=settings.is_embedded,
+                           announce=_announce_token if settings.print_first_token else lambda _t: None)
+        if settings.load_bundled_vehicles:
+            added = load_bundled_vehicles(session)
+            if added:
+                log.info("bundled vehicles stored: %s", ", ".join(added))
+    runner = JobRunner(make_executor(settings), sessions, url, recovery=settings.recovery,
+                       max_attempts=settings.max_job_attempts)
+    runner.recover()
+    return AppState(settings=settings, engine=engine, sessions=sessions, runner=runner, database_url=url)
+
+
+def stop_state(state: AppState) -> None:
+    state.runner.shutdown()
+    state.engine.dispose()
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    settings = settings or Settings()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        state = start_state(settings)
+        app.state.windcomp = state
+        try:
+            yield
+        finally:
+            stop_state(state)
+
+    app = FastAPI(title="windcomp", version="0.1.0", lifespan=lifespan,
+                  description="Wind compensation for launching unguided rockets: vehicles, soundings, "
+                              "compensation tables, jobs and the launch log. Send "
+                              "`Authorization: Bearer <token>`; roles viewer < operator < engineer < admin.")
+    install_error_handlers(app)
+    for router in ROUTERS:
+        app.include_router(router)
+
+    plotly_js = plotly_js_path()
+
+    @app.get("/vendor/plotly.min.js", include_in_schema=False)
+    def plotly_bundle() -> FileResponse:
+        return FileResponse(plotly_js, media_type="text/javascript")
+
+    frontend = settings.frontend_dir
+    if (frontend / "index.html").is_file():
+        app.mount("/", StaticFiles(directory=frontend, html=True), name="console")
+    else:
+        @app.get("/", include_in_schema=False)
+        def no_console() -> HTMLResponse:
+            return HTMLResponse(f"<p>windcomp API is running; the console is not installed "
+                                f"({frontend}/index.html missing). See <a href='/docs'>/docs</a>.</p>")
+    return app
