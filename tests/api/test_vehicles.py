@@ -55,8 +55,8 @@ def test_edit_on_an_old_version_is_a_conflict_and_changes_nothing(api: Any,
     assert r.status_code == 409
 
 
-def test_unphysical_vehicle_is_422_naming_the_field_and_stores_nothing(api: Any,
-                                                                       test_vehicle_body: dict[str, Any]) -> None:
+def test_unphysical_vehicle_is_422_naming_the_field_and_stores_nothing(
+        api: Any, test_vehicle_body: dict[str, Any]) -> None:
     bad = copy.deepcopy(test_vehicle_body)
     bad["reference_area"] = -1.0
     r = api.post("/api/vehicles", role="engineer", json=bad)

@@ -31,7 +31,8 @@ def test_life_cycle_and_reuse_lookup(sessions: sessionmaker[Session]) -> None:
         assert not jobs.finish(s, job_id, 1, "failed", message="late")  # a finished job stays finished
 
 
-def test_cancel_stops_the_worker_and_finished_jobs_cannot_be_cancelled(sessions: sessionmaker[Session]) -> None:
+def test_cancel_stops_the_worker_and_finished_jobs_cannot_be_cancelled(
+        sessions: sessionmaker[Session]) -> None:
     job_id = _new(sessions)
     with session_scope(sessions) as s:
         jobs.start(s, job_id, 1)

@@ -10,7 +10,8 @@ from app.db.engine import session_scope
 from app.db.repositories import NotFoundError, compensations, tables, vehicles
 
 
-def test_table_knows_the_newest_vehicle_version(sessions: sessionmaker[Session], test_vehicle: Vehicle) -> None:
+def test_table_knows_the_newest_vehicle_version(sessions: sessionmaker[Session],
+                                                test_vehicle: Vehicle) -> None:
     with session_scope(sessions) as s:
         v1, _ = vehicles.add_version(s, test_vehicle, source="api", created_by="eng")
         t = tables.add(s, vehicle_version_id=v1.id, mode="paper", params={"mode": "paper"},
