@@ -60,3 +60,13 @@ def test_unknown_vehicle_lists_what_is_allowed() -> None:
     result = runner.invoke(cli, ["simulate", "no-such-rocket"])
     assert result.exit_code == 2
     assert "no-such-rocket" in result.output and "bundled vehicle" in result.output
+
+
+def test_history_gives_the_time_history() -> None:
+    result = runner.invoke(cli, ["simulate", str(TEST_VEHICLE_PATH), "--until", "10",
+                                 "--history", "2.5", "--json"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.output)["history"]
+    assert [row["time_s"] for row in rows] == pytest.approx([0.0, 2.5, 5.0, 7.5, 10.0])
+    altitudes = [row["altitude_m"] for row in rows]
+    assert altitudes == sorted(altitudes) and altitudes[0] == pytest.approx(3.0)
