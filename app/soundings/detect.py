@@ -1,0 +1,93 @@
+"""Which format a sounding is in, and read_sounding: the one entry point for every format."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from app.errors import SoundingError
+from app.soundings import generic, igra, sharppy, wyoming
+from app.soundings.build import ParsedLevels, build_sounding
+from app.soundings.model import Sounding
+from app.soundings.text import SourceText, load_text
+
+#: format names, as `format=` and `--format` take them, with what each is
+FORMATS: dict[str, str] = {
+    "wyoming_list": "University of Wyoming TEXT:LIST (bare table or saved HTML page)",
+    "wyoming_csv": "University of Wyoming TEXT:CSV",
+    "igra2": "NOAA IGRA version 2 station data",
+    "sharppy": "SPC / SHARPpy %RAW% text",
+    "generic_csv": "CSV with a header naming columns and units",
+}
+_ALIASES = {"wyoming": "wyoming_list", "text:list": "wyoming_list", "list": "wyoming_list",
+            "text:csv": "wyoming_csv", "igra": "igra2", "spc": "sharppy", "raw": "sharppy",
+            "csv": "generic_csv", "generic": "generic_csv"}
+
+
+def format_name(name: str) -> str:
+    """The canonical format name for a name or alias ('wyoming-list', 'IGRA', 'csv', ...)."""
+    key = name.strip().lower().replace("-", "_")
+    key = _ALIASES.get(key, key)
+    if key not in FORMATS:
+        raise SoundingError("format", name, "one of " + ", ".join(FORMATS))
+    return key
+
+
+def detect_format(text: str, name: str = "") -> str:
+    """The format of a sounding's text, from its content (never from the file name alone)."""
+    if igra.looks_like_igra(text):
+        return "igra2"
+    if sharppy.looks_like_sharppy(text):
+        return "sharppy"
+    if wyoming.looks_like_csv(text):
+        return "wyoming_csv"
+    if wyoming.looks_like_list(text):
+        return "wyoming_list"
+    first = next((line for line in text.splitlines()
+                  if line.strip() and not line.lstrip().startswith("#")), "")
+    if any(d in first for d in ",;\t") and any(c.isalpha() for c in first):
+        return "generic_csv"
+    raise SoundingError("format", name or "sounding", "a recognised sounding: " + "; ".join(FORMATS.values())
+                        + ". Pass the format explicitly if this is one of them")
+
+
+def parse(src: SourceText, fmt: str, time: str | None) -> ParsedLevels:
+    readers: dict[str, Callable[[], ParsedLevels]] = {
+        "wyoming_list": lambda: wyoming.read_list(src, time),
+        "wyoming_csv": lambda: wyoming.read_csv(src),
+        "igra2": lambda: igra.read_igra(src, time),
+        "sharppy": lambda: sharppy.read_sharppy(src),
+        "generic_csv": lambda: generic.read_generic(src),
+    }
+    return readers[fmt]()
+
+
+def read_sounding(source: str | Path | bytes, *, filename: str | None = None, format: str | None = None,
+                  launcher_elevation_m: float | None = None, time: str | None = None,
+                  h_e_m: float | None = None) -> Sounding:
+    """Read a sounding file in any supported format and check it.
+
+    source: a path, or the file's bytes (a str with a line break is taken as the text itself).
+    filename: the name reported in messages (default: the path's name).
+    format: force a format (see FORMATS); default: detected from the content.
+    launcher_elevation_m: the launcher's height above sea level, m; heights above sea level become
+      heights above the launcher with it (default: the station elevation, with a warning).
+    time: for files with several soundings (IGRA, Wyoming pages), which one ('2010-06-01T12');
+      default the latest complete one, with a warning.
+    h_e_m: when given, the wind-sensitive-region checks (Sounding.check) add their warnings.
+    Raises SoundingError (field, value, allowed, line) for anything that cannot be read.
+    """
+    src = load_text(source, filename)
+    fmt = format_name(format) if format else detect_format(src.text, src.name)
+    if time is not None and fmt not in ("igra2", "wyoming_list"):
+        raise SoundingError("time", time, f"no time choice: a {fmt} file holds one sounding")
+    try:
+        parsed = parse(src, fmt, time)
+    except SoundingError:
+        raise
+    except (ValueError, IndexError, KeyError) as exc:  # a damaged file that slipped past the checks
+        raise SoundingError("file", src.name, f"a readable {FORMATS[fmt]} file ({exc})") from None
+    sounding = build_sounding(parsed, launcher_elevation_m)
+    if h_e_m is not None:
+        sounding.warnings.extend(sounding.check(h_e_m))
+    return sounding

@@ -1,0 +1,154 @@
+"""Generic CSV soundings: a header that names the columns and their units, one level per line.
+
+    # station: Wallops            <- optional '# key: value' comments: station, time,
+    # launcher_elevation_m: 12       launcher_elevation_m
+    altitude_ft_agl, speed_kt, direction_deg, pressure_hpa, temperature_c
+    0, 8, 270, 1013, 15
+    ...
+
+Needed: a height column (altitude/height, unit m, ft or km; AGL = above the launcher or MSL =
+above sea level; unstated means above the launcher, with a warning), a speed column (m/s, kt,
+ft/s, mph, km/h) and a direction column (deg, the direction the wind blows from). Pressure
+(hPa, Pa, kPa) and temperature (C, K, F) are optional. Delimiter: comma, semicolon or tab.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.errors import SoundingError
+from app.soundings.build import ParsedLevels
+from app.soundings.columns import (
+    LENGTH_UNITS,
+    PRESSURE_UNITS,
+    SPEED_UNITS,
+    TEMPERATURE_UNITS,
+    Column,
+    parse_column,
+    sniff_delimiter,
+    split_row,
+    to_kelvin,
+)
+from app.soundings.model import Sounding
+from app.soundings.text import SourceText, number
+
+_META_KEYS = ("station", "time", "launcher_elevation_m")
+
+
+def header_and_rows(src: SourceText) -> tuple[int, list[str], str | None, dict[str, str]]:
+    """(index of the header line, all lines, delimiter, '# key: value' metadata)."""
+    lines = src.lines
+    meta: dict[str, str] = {}
+    for i, line in enumerate(lines):
+        text = line.strip()
+        if not text:
+            continue
+        if text.startswith("#"):
+            key, sep, value = text.lstrip("#").partition(":")
+            if sep:
+                meta[key.strip().lower()] = value.strip()
+            continue
+        return i, lines, sniff_delimiter(text), meta
+    raise SoundingError("file", src.name, "a header line naming the columns")
+
+
+def columns_of(header: str, delimiter: str | None) -> list[Column]:
+    return [parse_column(k, cell) for k, cell in enumerate(split_row(header, delimiter))]
+
+
+def looks_like_layer_table(columns: list[Column]) -> bool:
+    kinds = {c.kind for c in columns}
+    return "layer" in kinds or {"bottom", "top"} <= kinds
+
+
+def read_generic(src: SourceText) -> ParsedLevels:
+    start, lines, delimiter, meta = header_and_rows(src)
+    columns = columns_of(lines[start], delimiter)
+    line_no = start + 1
+    if looks_like_layer_table(columns):
+        raise SoundingError("format", src.name, "a sounding (one level per line); this is an operator layer "
+                            "table (layer, speed, direction): read it as a layer table", line=line_no)
+    by_kind = _pick(columns, line_no)
+    parsed = ParsedLevels("generic_csv", src.name, by_kind["height"].reference or "agl",
+                          station=meta.get("station") or None, time=meta.get("time") or None)
+    if by_kind["height"].reference is None:
+        parsed.warnings.append(f"the height column '{by_kind['height'].text}' does not say AGL or MSL: "
+                               "taken as height above the launcher (AGL); name it e.g. altitude_m_msl "
+                               "if it is not")
+    if meta.get("launcher_elevation_m"):
+        parsed.launcher_elevation_m = number(meta["launcher_elevation_m"], field="launcher_elevation_m",
+                                             line=0)
+    h_unit = by_kind["height"].unit or ""
+    h_factor = LENGTH_UNITS[h_unit]
+    s_factor = SPEED_UNITS[by_kind["speed"].unit or ""]
+    p_col, t_col = by_kind.get("pressure"), by_kind.get("temperature")
+    if h_unit == "m":
+        parsed.height_unit_note = " (the header says metres: are they feet?)"
+    for n in range(start + 1, len(lines)):
+        text = lines[n].strip()
+        if not text or text.startswith("#"):
+            continue
+        cells = split_row(lines[n], delimiter)
+        if len(cells) != len(columns):
+            raise SoundingError("line", text[:60], f"{len(columns)} fields as in the header; this line has "
+                                f"{len(cells)} (cut or damaged line)", line=n + 1)
+
+        def get(col: Column | None, cells: list[str] = cells, n: int = n) -> float:
+            return math.nan if col is None else number(cells[col.index], field=col.text, line=n + 1)
+
+        pressure = get(p_col) * PRESSURE_UNITS[p_col.unit or ""] if p_col else math.nan
+        temperature = to_kelvin(get(t_col), t_col.unit or "") if t_col else math.nan
+        parsed.add(n + 1, get(by_kind["height"]) * h_factor, pressure, temperature,
+                   get(by_kind["direction"]), get(by_kind["speed"]) * s_factor)
+    return parsed
+
+
+def _pick(columns: list[Column], line: int) -> dict[str, Column]:
+    """The column of each kind; errors name the header cell and what is allowed."""
+    found: dict[str, Column] = {}
+    for col in columns:
+        if col.kind in ("height", "speed", "direction", "pressure", "temperature"):
+            if col.kind in found:
+                raise SoundingError("header", col.text, f"one {col.kind} column; '{found[col.kind].text}' "
+                                    "is one already", line=line)
+            found[col.kind] = col
+    header = ", ".join(c.text for c in columns)
+    needs = {"height": "a height column (altitude or height, with its unit: m, ft or km)",
+             "speed": "a wind speed column with its unit (m/s, kt, ft/s, mph, km/h)",
+             "direction": "a wind direction column (deg, the direction the wind blows from)"}
+    for kind, allowed in needs.items():
+        if kind not in found:
+            raise SoundingError("header", header, allowed, line=line)
+    units = {"height": (LENGTH_UNITS, "m, ft or km"),
+             "speed": (SPEED_UNITS, "m/s, kt, ft/s, mph or km/h"),
+             "pressure": (PRESSURE_UNITS, "hPa, mb, Pa or kPa"),
+             "temperature": (TEMPERATURE_UNITS, "C, K or F")}
+    for kind, (table, allowed) in units.items():
+        col = found.get(kind)
+        if col is not None and (col.unit is None or col.unit not in table):
+            example = f"{kind}_{allowed.split(',')[0].replace('/', '_')}"
+            raise SoundingError(f"units of '{col.text}'", col.unit,
+                                f"stated in the header, e.g. {example}: one of {allowed}", line=line)
+    return found
+
+
+def write_generic_csv(sounding: Sounding) -> str:
+    """The sounding as generic CSV (heights above the launcher, SI units), readable by read_sounding.
+
+    Values are written with full float precision so that reading the text back gives the same levels.
+    """
+    out = ["# windcomp generic sounding CSV: heights above the launcher; "
+           "wind direction is where it blows from"]
+    for key, value in (("station", sounding.station), ("time", sounding.time),
+                       ("launcher_elevation_m", sounding.launcher_elevation_m), ("source", sounding.source)):
+        if value is not None and value != "":
+            out.append(f"# {key}: {value}")
+    out.append("altitude_m_agl,pressure_pa,temperature_k,from_deg,speed_m_s")
+    for i in range(len(sounding)):
+        row = (sounding.altitude_m[i], sounding.pressure_pa[i], sounding.temperature_k[i],
+               sounding.from_deg[i], sounding.speed_m_s[i])
+        out.append(",".join(repr(float(v)) if np.isfinite(v) else "" for v in row))
+    return "\n".join(out) + "\n"
+

@@ -1,0 +1,26 @@
+"""Fixtures for the sounding tests: the real example files in ../shared/reference/soundings."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def soundings_dir(reference_dir: Path) -> Path:
+    folder = reference_dir / "soundings"
+    if not folder.is_dir():
+        pytest.skip(f"no example soundings at {folder}")
+    return folder
+
+
+@pytest.fixture(scope="session")
+def example_lines(soundings_dir: Path) -> Callable[[str], list[str]]:
+    """example_lines(name): the example's lines with their ends (line n is element n - 1)."""
+
+    def read(name: str) -> list[str]:
+        return (soundings_dir / name).read_text().splitlines(keepends=True)
+
+    return read
