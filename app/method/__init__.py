@@ -9,6 +9,7 @@ Public API (stable: the jobs, the API and the CLI call these):
 
   analyse_vehicle(vehicle, *, t_e_s=None, firing_azimuth_deg=None, atmosphere=None,
                   progress=None, should_cancel=None) -> VehicleAnalysis(nominal, sensitivity, shape)
+  vehicle_nominal(vehicle, *, t_e_s=None, firing_azimuth_deg=None, atmosphere=None) -> Nominal
   nominal_flight(vehicle, t_e_s, *, elevation_deg=None, azimuth_deg=None, atmosphere=None) -> Nominal
   sensitivity_analysis(vehicle, *, t_e_s=None, n_altitudes=48, threshold=None, n_layers=None,
                        gust_speed_m_s=None, elevation_deg=None, azimuth_deg=None, atmosphere=None,
@@ -37,7 +38,7 @@ Public API (stable: the jobs, the API and the CLI call these):
       the older method (compensation equal and opposite to the deviations at the nominal)
 """
 
-from app.method.analysis import VehicleAnalysis, analyse_vehicle
+from app.method.analysis import VehicleAnalysis, analyse_vehicle, vehicle_nominal
 from app.method.check import CheckResult, check_older_method, check_setting, dispersion_angle_setting
 from app.method.compare import TableComparison, compare_tables
 from app.method.direct import DirectSolution, direct_solve
@@ -47,14 +48,51 @@ from app.method.paper_table import PaperCurves, Runs, build_paper_table, read_ru
 from app.method.progress import CancelFn, CancelledError, ProgressFn
 from app.method.sensitivity import Layers, Sensitivity, fixed_altitude_layers, sensitivity_analysis
 from app.method.table import FLAG_TEXT, STATUS_NAMES, CompensationTable, Setting, TableRow
-from app.method.weighting import DesignShape, LayerContribution, WeightedWind, weigh_layers, weigh_profile
+from app.method.weighting import (
+    DesignShape,
+    LayerContribution,
+    WeightedWind,
+    layer_profile,
+    weigh_layers,
+    weigh_profile,
+)
 
 __all__ = [
-    "FLAG_TEXT", "STATUS_NAMES", "CancelFn", "CancelledError", "CheckResult", "CompensationTable",
-    "DesignShape", "DirectSolution", "LayerContribution", "Layers", "Nominal", "PaperCurves",
-    "ProgressFn", "Runs", "Sensitivity", "Setting", "TableComparison", "TableRow", "VehicleAnalysis",
-    "WeightedWind", "analyse_vehicle", "build_exact_table", "build_paper_table", "check_older_method",
-    "check_setting", "compare_tables", "direct_solve", "dispersion_angle_setting",
-    "fixed_altitude_layers", "nominal_flight", "read_runs_csv", "sensitivity_analysis",
-    "simulate_runs", "weigh_layers", "weigh_profile",
+    "FLAG_TEXT",
+    "STATUS_NAMES",
+    "CancelFn",
+    "CancelledError",
+    "CheckResult",
+    "CompensationTable",
+    "DesignShape",
+    "DirectSolution",
+    "LayerContribution",
+    "Layers",
+    "Nominal",
+    "PaperCurves",
+    "ProgressFn",
+    "Runs",
+    "Sensitivity",
+    "Setting",
+    "TableComparison",
+    "TableRow",
+    "VehicleAnalysis",
+    "WeightedWind",
+    "analyse_vehicle",
+    "build_exact_table",
+    "build_paper_table",
+    "check_older_method",
+    "check_setting",
+    "compare_tables",
+    "direct_solve",
+    "dispersion_angle_setting",
+    "fixed_altitude_layers",
+    "layer_profile",
+    "nominal_flight",
+    "read_runs_csv",
+    "sensitivity_analysis",
+    "simulate_runs",
+    "vehicle_nominal",
+    "weigh_layers",
+    "weigh_profile",
 ]

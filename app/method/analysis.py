@@ -7,7 +7,7 @@ from typing import Any
 
 from app.core.atmosphere import AtmosphereTable
 from app.core.vehicle import Vehicle
-from app.method.nominal import Nominal, nominal_flight
+from app.method.nominal import Nominal, nominal_flight, resolve_t_e_s
 from app.method.progress import CancelFn, ProgressFn, Reporter
 from app.method.sensitivity import Sensitivity, sensitivity_analysis
 from app.method.weighting import DesignShape
@@ -49,3 +49,14 @@ def analyse_vehicle(vehicle: Vehicle, *, t_e_s: float | None = None,
                              atmosphere=atmosphere)
     report(1.0, "nominal flight")
     return VehicleAnalysis(vehicle, nominal, sens, DesignShape.from_vehicle(vehicle, sens.h_e_m))
+
+
+def vehicle_nominal(vehicle: Vehicle, *, t_e_s: float | None = None,
+                    firing_azimuth_deg: float | None = None,
+                    atmosphere: AtmosphereTable | None = None) -> Nominal:
+    """The nominal target at t_e; runs the gust analysis only when t_e must come from it."""
+    t_e = resolve_t_e_s(vehicle, t_e_s)
+    if t_e is None:
+        t_e = sensitivity_analysis(vehicle, azimuth_deg=firing_azimuth_deg,
+                                   atmosphere=atmosphere).t_e_s
+    return nominal_flight(vehicle, t_e, azimuth_deg=firing_azimuth_deg, atmosphere=atmosphere)

@@ -26,15 +26,21 @@ class Nominal:
     gamma_p_te_deg: float
     altitude_te_m: float
 
-    def to_dict(self) -> dict[str, float]:
-        return {"elevation_deg": self.elevation_deg, "azimuth_deg": self.azimuth_deg,
-                "t_e_s": self.t_e_s, "gamma_p_te_deg": self.gamma_p_te_deg,
-                "altitude_te_m": self.altitude_te_m}
+    def to_dict(self) -> dict[str, float | None]:
+        """JSON record; unknown values (NaN: a table from supplied runs) become None."""
+        values = {"elevation_deg": self.elevation_deg, "azimuth_deg": self.azimuth_deg,
+                  "t_e_s": self.t_e_s, "gamma_p_te_deg": self.gamma_p_te_deg,
+                  "altitude_te_m": self.altitude_te_m}
+        return {k: (None if not np.isfinite(v) else float(v)) for k, v in values.items()}
 
     @classmethod
-    def from_dict(cls, data: dict[str, float]) -> Nominal:
-        return cls(**{k: float(data[k]) for k in ("elevation_deg", "azimuth_deg", "t_e_s",
-                                                  "gamma_p_te_deg", "altitude_te_m")})
+    def from_dict(cls, data: dict[str, float | None]) -> Nominal:
+        def value(key: str) -> float:
+            v = data.get(key)
+            return float("nan") if v is None else float(v)
+
+        return cls(*(value(k) for k in ("elevation_deg", "azimuth_deg", "t_e_s", "gamma_p_te_deg",
+                                        "altitude_te_m")))
 
     def toward(self, azimuth_deg: float) -> Nominal:
         """The same nominal fired toward another azimuth (flat Earth: nothing else changes)."""

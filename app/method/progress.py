@@ -43,3 +43,7 @@ class Reporter:
         span = self.end - self.start
         return Reporter(self.progress, self.should_cancel, self.start + start * span,
                         self.start + end * span)
+
+
+#: the name app/jobs first used; the same class
+Cancelled = CancelledError

@@ -20,7 +20,14 @@ import numpy as np
 
 from app.core.units import speed_from_m_s, unit_suffix
 from app.core.vehicle import Vehicle
-from app.core.wind import TOP_OF_MODEL_M, LayerWinds, WindProfile, design_shape_at, speed_direction
+from app.core.wind import (
+    TOP_OF_MODEL_M,
+    LayerWinds,
+    WindProfile,
+    components_from,
+    design_shape_at,
+    speed_direction,
+)
 from app.errors import InputError, WindError
 from app.method.sensitivity import Layers, Sensitivity
 
@@ -194,3 +201,29 @@ def weigh_profile(profile: WindProfile, layers: Layers, shape: DesignShape) -> W
         east[k] = _band_mean(lambda h: profile.components_at(h)[1], profile.altitude_m, b, t)
     speed, direction = speed_direction(north, east)
     return _combine(layers, speed, direction, shape, flags)
+
+
+def layer_profile(layer_winds: LayerWinds, layers: Layers | None = None) -> WindProfile:
+    """A stepped profile from layer winds (each layer's wind constant over it, sharp edges
+    between), for flying them directly. Bounds come from layer_winds, else from `layers` by layer
+    number. Above the top layer its wind is held (the vehicle is insensitive there anyway)."""
+    speed = np.asarray(layer_winds.speed_m_s, float)
+    direction = np.asarray(layer_winds.from_deg, float)
+    if layer_winds.bottom_m is not None and layer_winds.top_m is not None:
+        bottom, top = np.asarray(layer_winds.bottom_m, float), np.asarray(layer_winds.top_m, float)
+    elif layers is not None and layer_winds.layer is not None:
+        numbers = np.asarray(layer_winds.layer, int)
+        if np.any(numbers < 1) or np.any(numbers > len(layers)):
+            raise InputError("layer", numbers.tolist(), f"layer numbers 1..{len(layers)}")
+        bottom, top = layers.bottom_m[numbers - 1], layers.top_m[numbers - 1]
+    else:
+        raise InputError("layers", "no bounds", "layer bounds, or layer numbers and the layers")
+    order = np.argsort(bottom)
+    bottom, top, speed, direction = bottom[order], top[order], speed[order], direction[order]
+    north, east = components_from(speed, direction)
+    alt = np.column_stack([bottom, top]).ravel()
+    alt = np.maximum.accumulate(np.append(alt, TOP_OF_MODEL_M))
+    n = np.append(np.repeat(north, 2), north[-1])
+    e = np.append(np.repeat(east, 2), east[-1])
+    alt[0] = min(alt[0], 0.0)
+    return WindProfile(alt, n, e, f"layer winds ({len(speed)} layers)")

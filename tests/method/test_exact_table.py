@@ -1,0 +1,86 @@
+"""The exact table: every converged point, flown back through its design profile, hits the target."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.core.vehicle import Vehicle
+from app.method import (
+    CompensationTable,
+    build_exact_table,
+    build_paper_table,
+    check_setting,
+    compare_tables,
+)
+from app.method.table import STATUS_OK
+
+ACCEPT_DEG = 0.05
+
+
+def test_every_converged_point_flies_to_the_target(test_vehicle: Vehicle, exact_table) -> None:
+    # read through JSON and for another firing azimuth: the relative storage must carry over
+    table = CompensationTable.from_json(exact_table.to_json())
+    firing = 137.0
+    nominal = table.nominal.toward(firing)
+    speeds, froms, elevs, azims = [], [], [], []
+    for v, row in zip(table.speeds_m_s, table.rows, strict=True):
+        ok = row.status == STATUS_OK
+        for rel in row.relative_direction_deg[ok]:
+            theta = float(np.mod(firing - rel, 360.0))
+            s = table.lookup(float(v), theta, firing)
+            speeds.append(float(v))
+            froms.append(theta)
+            elevs.append(s.launcher_elevation_deg)
+            azims.append(s.launcher_azimuth_deg)
+    assert len(speeds) >= 4 * 72
+    cut = table.design_shape.cut_altitude_m
+    winds = [test_vehicle.design_wind(v, th, cut) for v, th in zip(speeds, froms, strict=True)]
+    result = check_setting(test_vehicle, np.array(elevs), np.array(azims), winds, nominal)
+    assert result.ok.all()
+    assert np.max(np.abs(result.delta_gamma_p_deg)) <= ACCEPT_DEG
+    assert np.max(np.abs(result.delta_azimuth_deg)) <= ACCEPT_DEG
+
+
+def test_the_table_is_complete_and_marks_nothing_on_this_vehicle(exact_table) -> None:
+    assert exact_table.mode == "exact"
+    assert exact_table.unsolved_points() == []
+    for row in exact_table.rows:
+        assert np.max(np.diff(row.relative_direction_deg)) <= 5 + 1e-9
+        assert np.max(np.abs(row.residual_gamma_p_deg)) <= 0.01
+        assert np.max(np.abs(row.residual_azimuth_deg)) <= 0.01
+    # mirror symmetry: rel and 360 - rel have the same elevation and opposite offsets
+    row = exact_table.rows[-1]
+    x = row.relative_direction_deg
+    i, j = int(np.flatnonzero(np.isclose(x, 45))[0]), int(np.flatnonzero(np.isclose(x, 315))[0])
+    assert row.elevation_deg[i] == row.elevation_deg[j]
+    assert row.azimuth_offset_deg[i] == -row.azimuth_offset_deg[j]
+
+
+def test_out_of_limit_points_are_marked_not_clipped(test_vehicle: Vehicle) -> None:
+    # a launcher that cannot go above 81 deg: strong head winds need more
+    la = test_vehicle.launcher.model_copy(update={"elevation_limits_deg": (60.0, 81.0)})
+    v = test_vehicle.model_copy(update={"launcher": la})
+    table = build_exact_table(v, speeds_m_s=np.array([12.0]), direction_step_deg=5.0,
+                              refine_tol_deg=None)
+    row = table.rows[0]
+    marked = row.status == 2
+    assert marked.any() and (~marked).any()
+    assert np.all(row.elevation_deg[marked] > 81.0)  # the solved value is kept
+    assert np.all(np.abs(row.residual_gamma_p_deg[marked]) <= 0.01)
+    setting = table.lookup(12.0, 0.0)  # head wind (firing north)
+    assert "elevation_outside_limits" in setting.flags
+    assert "near_unsolved_point" in setting.flags
+
+
+def test_compare_shows_where_the_notes_assumptions_fail(test_vehicle: Vehicle, exact_table) -> None:
+    paper = build_paper_table(test_vehicle)
+    cmp = compare_tables(paper, exact_table, direction_step_deg=5.0)
+    summary = cmp.summary()
+    # the paper mode approximates: differences exist, are not zero, and are largest for the
+    # strongest wind
+    assert summary["azimuth"]["max_abs_deg"] > 0.1
+    assert summary["azimuth"]["at_speed_m_s"] == pytest.approx(exact_table.speeds_m_s[-1])
+    weak = np.abs(cmp.delta_azimuth_deg[0]).max()
+    strong = np.abs(cmp.delta_azimuth_deg[-1]).max()
+    assert strong > weak
