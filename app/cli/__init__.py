@@ -14,7 +14,7 @@ def _root() -> None:
 
 
 #: modules under app/cli that register commands on `cli` when imported
-COMMAND_MODULES: tuple[str, ...] = ("simulate", "serve", "sounding")
+COMMAND_MODULES: tuple[str, ...] = ("simulate", "serve", "sounding", "method")
 
 
 def main() -> None:
