@@ -19,3 +19,44 @@ def test_vehicle_list_and_view(console) -> None:
     # a viewer is not offered what only engineers may do
     assert console.page.locator("#upload-panel").count() == 0
     console.shot("vehicle-view")
+
+
+def test_new_version_errors_at_their_fields(console) -> None:
+    """An engineer edits the vehicle as a new one; the service's problems show at the fields they
+    name and nothing is stored; corrected, it is stored."""
+    page = console.page
+    console.sign_in("engineer")
+    console.open("vehicles/testrocket", "vehicles")
+    page.wait_for_selector("#upload-panel")
+    page.fill("[data-field='name']", "testrocket-edit")
+    # a word where a number belongs: the schema check names the list entry
+    page.fill("[data-field='stages.0.mass']", "580, 536.9952, 536.3115, 420.1323, heavy")
+    page.click("#store-version")
+    page.wait_for_selector("#not-stored")
+    mass_error = page.locator("[data-field='stages.0.mass'] ~ .field-error")
+    assert mass_error.count() == 1
+    assert "stages[0].mass[4]" in mass_error.inner_text() and "number" in mass_error.inner_text()
+    assert page.get_attribute("[data-field='stages.0.mass']", "aria-invalid") == "true"
+
+    # a negative area: the physical check names the field
+    page.fill("[data-field='stages.0.mass']", "580, 536.9952, 536.3115, 420.1323, 420")
+    page.fill("[data-field='reference_area']", "-0.07")
+    page.click("#store-version")
+    page.wait_for_selector("#not-stored")
+    area_error = page.locator("[data-field='reference_area'] ~ .field-error")
+    assert area_error.count() == 1
+    assert "greater than 0" in area_error.inner_text()
+    assert page.locator("[data-field='stages.0.mass'] ~ .field-error").count() == 0
+    console.shot("vehicle-upload-errors")
+    with console.service.client("viewer") as client:
+        assert client.get("/api/vehicles/testrocket-edit").status_code == 404
+
+    page.fill("[data-field='reference_area']", "0.0707")
+    page.click("#store-version")
+    page.wait_for_selector("#stored, #not-stored")
+    console.shot("vehicle-upload-stored")
+    assert "testrocket-edit version 1" in page.inner_text("#stored")
+    assert page.locator(".field-error").count() == 0
+    with console.service.client("viewer") as client:
+        stored = client.get("/api/vehicles/testrocket-edit").json()
+    assert stored["definition"]["reference_area"] == 0.0707

@@ -4,7 +4,7 @@
 
 import { ApiError, api, get } from "../api.js";
 import { compensationChart, purge, weightingChart } from "../charts.js";
-import { banner, clearErrors, field, h, num, pick, showErrors, when } from "../dom.js";
+import { banner, clearErrors, field, h, num, pick, put, showErrors, when } from "../dom.js";
 import { LayerGrid } from "../grid.js";
 import { followJob } from "../jobs.js";
 import { can, session } from "../session.js";
@@ -50,7 +50,7 @@ export async function render(main) {
   els.form.addEventListener("submit", (event) => { event.preventDefault(); compute(els); });
   els.form.addEventListener("grid-submit", () => { if (offered) compute(els); });
 
-  main.append(
+  put(main,
     h("div", { class: "row", style: "justify-content:space-between" }, h("h1", {}, "Countdown")),
     h("section", { class: "panel", id: "setup" }, h("div", { class: "row" },
       field("Vehicle", els.vehicle, { name: "vehicle" }),
@@ -95,7 +95,13 @@ export async function render(main) {
 
 async function loadTables(els) {
   const vehicle = els.vehicle.value;
-  state.tables = listOf(await get("/api/tables", { vehicle }), "tables");
+  try {
+    state.tables = listOf(await get("/api/tables", { vehicle }), "tables");
+  } catch (err) {
+    state.tables = [];
+    els.tableInfo.replaceChildren(h("span", { class: "tag bad" }, "Tables unavailable"), ` ${err.message}`);
+    return;
+  }
   els.table.replaceChildren(...state.tables.map((t) => h("option", { value: t.id },
     `#${t.id} ${t.mode} · v${pick(t, "vehicle_version", "version") ?? "?"}${t.stale ? " · STALE" : ""} · ${when(t.created_at)}`)));
   if (!state.tables.length) {

@@ -2,7 +2,7 @@
 // The search goes to the service (q=...); the page shows what it returns.
 
 import { get } from "../api.js";
-import { field, h, num, when } from "../dom.js";
+import { field, h, num, put, when } from "../dom.js";
 import { listOf } from "../units.js";
 
 export async function render(main) {
@@ -14,7 +14,7 @@ export async function render(main) {
     h("thead", {}, h("tr", {}, ["#", "Time (UTC)", "Operator", "Vehicle", "Table", "Wind source", "Weighted wind",
       "Elevation (deg)", "Azimuth (deg true)", "Direct − table (deg)", "Flags"].map((t) => h("th", {}, t)))),
     body);
-  main.append(h("h1", {}, "Launch log"),
+  put(main, h("h1", {}, "Launch log"),
     h("section", { class: "panel" },
       h("form", { class: "row", id: "log-form", onsubmit: (e) => { e.preventDefault(); load(); } },
         field("Search", search, { name: "q", hint: "matches any text of an entry" }),

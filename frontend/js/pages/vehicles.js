@@ -4,7 +4,7 @@
 
 import { ApiError, api, get } from "../api.js";
 import { lineChart } from "../charts.js";
-import { clearErrors, field, h, num, showErrors, when } from "../dom.js";
+import { clearErrors, field, h, num, put, showErrors, when } from "../dom.js";
 import { buildForm, readForm } from "../jsonform.js";
 import { can } from "../session.js";
 import { listOf } from "../units.js";
@@ -16,7 +16,7 @@ export async function render(main, rest) {
 
 async function renderList(main) {
   const vehicles = listOf(await get("/api/vehicles"), "vehicles");
-  main.append(h("h1", {}, "Vehicles"),
+  put(main, h("h1", {}, "Vehicles"),
     h("section", { class: "panel" }, h("table", { class: "data", id: "vehicle-list" },
       h("thead", {}, h("tr", {}, ["Name", "Version", "Description", "Source", "Stored", "By"].map((t) => h("th", {}, t)))),
       h("tbody", {}, vehicles.map((v) => h("tr", { class: "clickable", dataset: { name: v.name },
@@ -39,7 +39,7 @@ async function renderVehicle(main, name, version) {
     cmq: h("div", { id: "chart-cmq" }), mass: h("div", { id: "chart-mass" }), thrust: h("div", { id: "chart-thrust" }),
     cg: h("div", { id: "chart-cg" }), inertia: h("div", { id: "chart-inertia" }),
   };
-  main.append(
+  put(main,
     h("div", { class: "row" }, h("h1", { style: "flex:1" }, h("a", { href: "#/vehicles" }, "Vehicles"), ` / ${v.name}`), versionSelect),
     h("section", { class: "panel", id: "vehicle-facts" }, facts(v)),
     h("section", { class: "panel" }, h("h2", {}, "Aerodynamic tables against Mach"), h("div", { class: "charts" },
@@ -123,7 +123,10 @@ function uploadPanel(current, definition) {
   if (definition) {
     form = buildForm(definition);
     formBox.replaceChildren(form, h("p", {}, h("button", { type: "button", class: "primary", id: "store-version",
-      onclick: () => send(JSON.stringify(readForm(form)), "application/json") }, "Store as new version")));
+      onclick: () => {
+        const document = readForm(form);
+        send(JSON.stringify(document), "application/json", document.name);
+      } }, "Store as new version")));
   }
 
   async function sendFile() {
@@ -141,13 +144,15 @@ function uploadPanel(current, definition) {
         formBox.replaceChildren(form);
       } catch { /* not parseable here: the service says why */ }
     }
-    await send(text, isJson ? "application/json" : "application/yaml");
+    await send(text, isJson ? "application/json" : "application/yaml", null);
   }
 
-  async function send(body, type) {
+  async function send(body, type, name) {
     clearErrors(panel);
     status.replaceChildren();
-    const query = current ? `?base_version=${current.latest_version}` : "";
+    // an edit says which version it was made on (the service answers 409 if the vehicle moved
+    // on meanwhile); a renamed copy is a new vehicle
+    const query = current ? `?base_version=${name === current.name ? current.latest_version : 0}` : "";
     try {
       const stored = await api("POST", `/api/vehicles${query}`, { raw: body, type });
       status.replaceChildren(h("p", { class: "flag ok", id: "stored" },

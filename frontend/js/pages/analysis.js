@@ -1,0 +1,296 @@
+// Analysis: the engineer's screen before the countdown. Build a table (a job of the service,
+// followed with a progress bar), look at a stored table: its Figure 12, the sensitivity curve
+// (Figure 13), the note's runs (Figures 5 to 11) and, for the exact mode, its residuals; and check a
+// setting through a wind (Figure 15) with its trajectory. All numbers come from the service.
+
+import { ApiError, api, get } from "../api.js";
+import { COLOURS, compensationChart, lineChart } from "../charts.js";
+import { banner, clearErrors, field, h, num, put, showErrors, when } from "../dom.js";
+import { cancelJob, followJob, progressBar } from "../jobs.js";
+import { can, session } from "../session.js";
+import { SPEED_UNITS, heightIn, listOf, speedIn } from "../units.js";
+
+let following = null;
+
+export async function render(main) {
+  const vehicles = listOf(await get("/api/vehicles"), "vehicles");
+  const tablesPanel = h("section", { class: "panel", id: "tables-panel" });
+  const detail = h("section", { id: "table-detail" });
+  put(main, h("h1", {}, "Analysis"),
+    can("build_table") ? buildPanel(vehicles, () => loadTables(tablesPanel, detail))
+      : h("p", { class: "muted" }, `Building tables needs the role engineer (you are ${session.role}).`),
+    tablesPanel, detail,
+    can("run_analysis") ? checkPanel(vehicles) : null);
+  await loadTables(tablesPanel, detail);
+  return () => { following?.stop(); following = null; };
+}
+
+// -- building a table ---------------------------------------------------------------------------
+function buildPanel(vehicles, onBuilt) {
+  const vehicle = h("select", { id: "build-vehicle" }, vehicles.map((v) => h("option", { value: v.name }, `${v.name} (v${v.version})`)));
+  const mode = h("select", { id: "build-mode" }, h("option", { value: "exact" }, "exact (Newton on the full simulation)"),
+    h("option", { value: "paper" }, "paper (the note's procedure)"));
+  const speeds = h("input", { type: "text", id: "build-speeds", size: 18, placeholder: "the vehicle's" });
+  const step = h("input", { type: "text", id: "build-step", size: 6, value: "5" });
+  const bar = progressBar("build-progress");
+  const status = h("div", { id: "build-status", "aria-live": "polite" });
+  const cancel = h("button", { type: "button", id: "build-cancel", hidden: true }, "Cancel");
+  const build = h("button", { type: "submit", class: "primary", id: "build" }, "Build table");
+  const form = h("form", { class: "panel", id: "build-form", novalidate: true },
+    h("h2", {}, "Build a compensation table"),
+    h("div", { class: "row" },
+      field("Vehicle", vehicle, { name: "vehicle" }),
+      field("Mode", mode, { name: "mode" }),
+      field("Design speeds", speeds, { name: "speeds_m_s", unit: "m/s, comma-separated", hint: "blank: the vehicle's design speeds" }),
+      field("Direction step", step, { name: "direction_step_deg", unit: "deg", hint: "5 or finer" }),
+      build, cancel),
+    h("div", { class: "form-errors", hidden: true }),
+    h("div", { style: "margin-top:0.75rem" }, bar.element), status);
+  let jobId = null;
+  cancel.addEventListener("click", async () => {
+    if (!jobId) return;
+    try { await cancelJob(jobId); } catch (err) { banner(err.message); }
+  });
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    clearErrors(form);
+    status.replaceChildren();
+    bar.set(0, "submitting…");
+    const body = { vehicle: vehicle.value, mode: mode.value };
+    if (speeds.value.trim()) body.speeds_m_s = speeds.value.split(/[,\s]+/).filter(Boolean).map(numberOrText);
+    if (step.value.trim()) body.direction_step_deg = numberOrText(step.value.trim());
+    build.disabled = true;
+    try {
+      const accepted = await api("POST", "/api/tables", { json: body });
+      let tableId = accepted.table_id ?? null;
+      if (accepted.job_id && !(accepted.reused === "stored table" && tableId)) {
+        jobId = accepted.job_id;
+        cancel.hidden = false;
+        following = followJob(jobId, (job) => bar.set(job.progress, `${job.status}: ${job.message || ""}`, job.status));
+        const job = await following.promise;
+        tableId = job.result?.table_id ?? tableId;
+      } else {
+        bar.set(1, "an identical table is stored already", "succeeded");
+      }
+      status.replaceChildren(h("p", { class: "flag ok", id: "build-done" }, `Table #${tableId} is ready.`, " ",
+        h("a", { href: "#/countdown" }, "Use it in the countdown")));
+      await onBuilt(tableId);
+    } catch (err) {
+      if (err instanceof ApiError && err.status === 422 && err.problems.length) showErrors(form, err);
+      status.replaceChildren(h("p", { class: "flag bad", id: "build-failed" }, `Not built: ${err.message}`));
+    } finally {
+      build.disabled = false;
+      cancel.hidden = true;
+      jobId = null;
+    }
+  });
+  return form;
+}
+
+function numberOrText(text) {
+  const value = Number(text);
+  return Number.isFinite(value) && text !== "" ? value : text;
+}
+
+// -- stored tables -------------------------------------------------------------------------------
+async function loadTables(panel, detail, selectId) {
+  const tables = listOf(await get("/api/tables"), "tables");
+  const body = h("tbody", {}, tables.map((t) => h("tr", { class: "clickable", dataset: { id: t.id },
+    onclick: () => showTable(detail, t.id) },
+    h("td", { class: "num" }, `#${t.id}`), h("td", {}, `${t.vehicle ?? "?"} v${t.vehicle_version ?? "?"}`),
+    h("td", {}, t.mode), h("td", {}, t.stale ? h("span", { class: "tag bad" }, "stale") : "current"),
+    h("td", {}, when(t.created_at)), h("td", {}, t.created_by ?? ""))));
+  panel.replaceChildren(h("h2", {}, "Stored tables"),
+    tables.length ? h("table", { class: "data", id: "table-list" },
+      h("thead", {}, h("tr", {}, ["Table", "Vehicle", "Mode", "State", "Built", "By"].map((x) => h("th", {}, x)))), body)
+      : h("p", { class: "muted" }, "No tables stored yet."));
+  const first = selectId ?? tables[0]?.id;
+  if (first !== undefined && first !== null) await showTable(detail, first);
+}
+
+async function showTable(detail, id) {
+  const t = await get(`/api/tables/${encodeURIComponent(id)}`);
+  const data = t.data ?? {};
+  const unit = "ft/s";
+  const els = {
+    fig12: h("div", { id: "chart-analysis-table", class: "chart tall" }),
+    sens: h("div", { id: "chart-sensitivity", class: "chart tall" }),
+    runsHead: h("div", { id: "chart-runs-head" }), runsElevation: h("div", { id: "chart-runs-elevation" }),
+    runsPitch: h("div", { id: "chart-runs-psi-pitch" }), runsYaw: h("div", { id: "chart-runs-psi-yaw" }),
+    residuals: h("div", { id: "chart-residuals" }),
+  };
+  const nominal = data.nominal ?? {};
+  const sens = data.sensitivity;
+  detail.replaceChildren(
+    h("section", { class: "panel", id: "table-summary" },
+      h("h2", {}, `Table #${t.id}: ${data.mode} mode for ${t.vehicle ?? data.vehicle?.name} v${t.vehicle_version ?? "?"}`,
+        t.stale ? h("span", { class: "tag bad" }, " stale") : null),
+      h("dl", { class: "facts" },
+        h("dt", {}, "Nominal"), h("dd", {}, `elevation ${num(nominal.elevation_deg, 2)} deg, firing azimuth ${num(nominal.azimuth_deg, 1)} deg, ` +
+          `γp* ${num(nominal.gamma_p_te_deg, 2)} deg at t_e ${num(nominal.t_e_s, 2)} s (altitude ${num(nominal.altitude_te_m, 0)} m)`),
+        h("dt", {}, "Design speeds"), h("dd", {}, (data.speeds_m_s ?? []).map((v) => `${num(v, 2)} m/s (${num(speedIn(v, unit), 1)} ${unit})`).join(", ")),
+        h("dt", {}, "Directions"), h("dd", {}, `${(data.rows ?? []).map((r) => r.relative_direction_deg.length).join(" / ")} per speed`),
+        h("dt", {}, "Unsolved points"), h("dd", {}, String(countUnsolved(data))),
+        h("dt", {}, "Settings"), h("dd", {}, h("code", {}, JSON.stringify(data.settings ?? {}))),
+        (data.notes ?? []).length ? [h("dt", {}, "Notes"), h("dd", {}, h("ul", {}, data.notes.map((n) => h("li", {}, n))))] : null),
+      els.fig12),
+    sens ? h("section", { class: "panel" }, h("h2", {}, "Wind sensitivity (Figure 13)"), els.sens,
+      h("p", { id: "sensitivity-summary" }, `t_e ${num(sens.t_e_s, 2)} s, h_e ${num(sens.h_e_m, 0)} m (${num(heightIn(sens.h_e_m, "ft"), 0)} ft), ` +
+        `threshold ${num(100 * sens.threshold, 2)} %, gust ${num(sens.gust_speed_m_s, 2)} m/s, ${sens.layers?.weight?.length ?? 0} layers.`))
+      : null,
+    (data.runs ?? []).length ? h("section", { class: "panel" },
+      h("h2", {}, "The note's runs (Figures 5 to 11)"),
+      h("p", { class: "muted" }, "Run points at t_e as the service stored them with the table (Table I shape)."),
+      h("div", { class: "charts" }, els.runsHead, els.runsElevation, els.runsPitch, els.runsYaw)) : null,
+    data.mode === "exact" ? h("section", { class: "panel" }, h("h2", {}, "Exact mode: residuals at t_e"), els.residuals) : null);
+  drawFig12(els.fig12, data, unit);
+  if (sens) drawSensitivity(els.sens, sens);
+  if ((data.runs ?? []).length) drawRuns(els, data.runs, nominal);
+  if (data.mode === "exact") drawResiduals(els.residuals, data, unit);
+}
+
+function countUnsolved(data) {
+  return (data.rows ?? []).reduce((n, r) => n + r.status.filter((s) => s !== "ok").length, 0);
+}
+
+function drawFig12(el, data, unit) {
+  const curves = (data.rows ?? []).map((row, i) => ({
+    label: `${num(speedIn(data.speeds_m_s[i], unit), 0)} ${unit}`,
+    direction_deg: row.relative_direction_deg, elevation_deg: row.elevation_deg, azimuth_deg: row.azimuth_offset_deg,
+  }));
+  return compensationChart(el, curves, null, {
+    title: "Compensation table (Figure 12)",
+    xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)", y2Title: "azimuth offset α − Λ (deg)",
+  });
+}
+
+function drawSensitivity(el, sens) {
+  const altitudeFt = sens.gust_altitude_m.map((a) => heightIn(a, "ft"));
+  const layerLines = (sens.layers?.top_m ?? []).map((top) => ({
+    type: "line", xref: "x", yref: "paper", x0: heightIn(top, "ft"), x1: heightIn(top, "ft"), y0: 0, y1: 1,
+    line: { color: "#c9d0d8", width: 1 } }));
+  layerLines.push({ type: "line", xref: "x", yref: "paper", x0: heightIn(sens.h_e_m, "ft"), x1: heightIn(sens.h_e_m, "ft"),
+    y0: 0, y1: 1, line: { color: "#a3161a", width: 2, dash: "dash" } });
+  return lineChart(el, [
+    { label: "S(h) from the gust runs", x: altitudeFt, y: sens.s, mode: "lines+markers" },
+    { label: "S(h) used (non-increasing)", x: altitudeFt, y: sens.s_envelope, dash: "dash" },
+  ], { title: "Relative sensitivity S(h); layer tops (grey) and h_e (red)", x: "gust altitude above the launcher (ft)",
+    y: "S (fraction of the largest response)", xlog: true, shapes: layerLines });
+}
+
+function drawRuns(els, runs, nominal) {
+  const eps0 = nominal.elevation_deg;
+  const atNominal = runs.filter((r) => Math.abs(r.launch_elevation_deg - eps0) < 1e-6);
+  const headTail = atNominal.filter((r) => r.psi_w_deg === 0 || r.psi_w_deg === 180 || r.profile_m_s === 0)
+    .map((r) => ({ ...r, signed_ft_s: r.psi_w_deg === 180 ? -r.profile_ft_s : r.profile_ft_s }))
+    .sort((a, b) => a.signed_ft_s - b.signed_ft_s);
+  lineChart(els.runsHead, [{ label: `at ${num(eps0, 1)} deg`, x: headTail.map((r) => r.signed_ft_s),
+    y: headTail.map((r) => r.gamma_p_te_deg), mode: "markers" }],
+  { title: "γp(t_e) against head wind at the nominal elevation", x: "head wind (ft/s; negative: tail wind)", y: "γp(t_e) (deg)" });
+
+  const bySpeed = new Map();
+  for (const r of runs) {
+    const key = r.profile_m_s === 0 ? "calm" : `${r.psi_w_deg === 180 ? "tail" : r.psi_w_deg === 0 ? "head" : "psi"} ${num(r.profile_ft_s, 0)} ft/s`;
+    if (key.startsWith("psi")) continue;
+    if (!bySpeed.has(key)) bySpeed.set(key, []);
+    bySpeed.get(key).push(r);
+  }
+  const elevationSeries = [...bySpeed.entries()].filter(([, rs]) => new Set(rs.map((r) => r.launch_elevation_deg)).size > 1)
+    .map(([label, rs]) => {
+      rs.sort((a, b) => a.launch_elevation_deg - b.launch_elevation_deg);
+      return { label, x: rs.map((r) => r.launch_elevation_deg), y: rs.map((r) => r.gamma_p_te_deg), mode: "markers" };
+    });
+  lineChart(els.runsElevation, elevationSeries, { title: "γp(t_e) against launcher elevation",
+    x: "launcher elevation (deg)", y: "γp(t_e) (deg)" });
+
+  const speeds = [...new Set(atNominal.filter((r) => r.profile_m_s > 0).map((r) => r.profile_ft_s))].sort((a, b) => a - b);
+  const psiSeries = (key) => speeds.map((v, i) => {
+    const rs = atNominal.filter((r) => r.profile_ft_s === v).sort((a, b) => a.psi_w_deg - b.psi_w_deg);
+    return { label: `${num(v, 0)} ft/s`, x: rs.map((r) => r.psi_w_deg), y: rs.map((r) => r[key]), mode: "markers", colour: COLOURS[i % COLOURS.length] };
+  });
+  lineChart(els.runsPitch, psiSeries("gamma_p_te_deg"), { title: "γp(t_e) against ψw at the nominal elevation",
+    x: "ψw = α − θw (deg; 0 head wind)", y: "γp(t_e) (deg)" });
+  lineChart(els.runsYaw, psiSeries("gamma_y_prime_te_deg"), { title: "γy′(t_e) against ψw at the nominal elevation",
+    x: "ψw = α − θw (deg; 0 head wind)", y: "γy′(t_e) (deg)" });
+}
+
+function drawResiduals(el, data, unit) {
+  const series = [];
+  (data.rows ?? []).forEach((row, i) => {
+    if (!row.residual_gamma_p_deg) return;
+    const label = `${num(speedIn(data.speeds_m_s[i], unit), 0)} ${unit}`;
+    series.push({ label: `${label} pitch`, x: row.relative_direction_deg, y: row.residual_gamma_p_deg.map(Math.abs), colour: COLOURS[i % COLOURS.length] });
+    series.push({ label: `${label} azimuth`, x: row.relative_direction_deg, y: row.residual_azimuth_deg.map(Math.abs), dash: "dot", colour: COLOURS[i % COLOURS.length] });
+  });
+  return lineChart(el, series, { title: "|residual| at t_e of each grid point", x: "Λ − θw (deg)", y: "|residual| (deg)", ylog: true });
+}
+
+// -- the check of a setting -----------------------------------------------------------------------
+function checkPanel(vehicles) {
+  const vehicle = h("select", { id: "check-vehicle" }, vehicles.map((v) => h("option", { value: v.name }, v.name)));
+  const elevation = h("input", { type: "text", id: "check-elevation", size: 8 });
+  const azimuth = h("input", { type: "text", id: "check-azimuth", size: 8 });
+  const speed = h("input", { type: "text", id: "check-speed", size: 8 });
+  const units = h("select", { id: "check-units" }, SPEED_UNITS.map((u) => h("option", { value: u }, u)));
+  const from = h("input", { type: "text", id: "check-from", size: 8 });
+  const sounding = h("input", { type: "text", id: "check-sounding", size: 6, placeholder: "none" });
+  const result = h("div", { id: "check-result" });
+  const traj = { side: h("div", { id: "chart-trajectory" }), ground: h("div", { id: "chart-ground-track" }) };
+  const form = h("form", { class: "panel", id: "check-form", novalidate: true },
+    h("h2", {}, "Check a setting (Figure 15)"),
+    h("p", { class: "muted" }, "Fly a launcher setting through a design wind or a stored sounding: the errors at t_e against the nominal flight, and the older dispersion-angle answer beside it."),
+    h("div", { class: "row" },
+      field("Vehicle", vehicle, { name: "vehicle" }),
+      field("Elevation", elevation, { name: "elevation_deg", unit: "deg" }),
+      field("Azimuth", azimuth, { name: "azimuth_deg", unit: "deg true" }),
+      field("Design wind speed", speed, { name: "wind_speed", unit: "surface" }),
+      field("Units", units, { name: "units" }),
+      field("Wind from", from, { name: "wind_from_deg", unit: "deg true" }),
+      field("or sounding #", sounding, { name: "sounding_id" }),
+      h("button", { type: "submit", class: "primary", id: "check" }, "Check")),
+    h("div", { class: "form-errors", hidden: true }), result, h("div", { class: "charts" }, traj.side, traj.ground));
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    clearErrors(form);
+    const body = { vehicle: vehicle.value, elevation_deg: numberOrText(elevation.value.trim()),
+      azimuth_deg: numberOrText(azimuth.value.trim()), units: units.value };
+    if (sounding.value.trim()) body.sounding_id = numberOrText(sounding.value.trim());
+    else { body.wind_speed = numberOrText(speed.value.trim()); body.wind_from_deg = numberOrText(from.value.trim()); }
+    result.replaceChildren(h("p", { class: "muted" }, "Flying…"));
+    try {
+      let answer = await api("POST", "/api/checks", { json: body });
+      if (answer.job_id && answer.delta_gamma_p_deg === undefined) answer = (await followJob(answer.job_id).promise).result;
+      showCheck(result, traj, answer);
+    } catch (err) {
+      result.replaceChildren();
+      showErrors(form, err);
+    }
+  });
+  return form;
+}
+
+function showCheck(result, traj, answer) {
+  const checks = answer.check ?? answer;
+  const older = answer.older_method ?? answer.dispersion_angle;
+  const rows = [["this setting", checks]];
+  if (older) rows.push(["older method (dispersion angles)", older]);
+  result.replaceChildren(h("table", { class: "data", id: "check-table" },
+    h("thead", {}, h("tr", {}, ["", "Elevation (deg)", "Azimuth (deg true)", "Δγp at t_e (deg)", "ΔA at t_e (deg)", "Warnings"].map((x) => h("th", {}, x)))),
+    h("tbody", {}, rows.map(([label, c]) => h("tr", {}, h("th", {}, label), h("td", { class: "num" }, num(c.launcher_elevation_deg, 2)),
+      h("td", { class: "num" }, num(c.launcher_azimuth_deg, 2)), h("td", { class: "num" }, num(c.delta_gamma_p_deg, 3)),
+      h("td", { class: "num" }, num(c.delta_azimuth_deg, 3)), h("td", {}, (c.warnings ?? []).join("; ") || "none"))))));
+  const t = answer.trajectory ?? checks.trajectory;
+  if (t?.altitude_m) {
+    const north = t.north_m ?? t.position_m?.map((p) => p[0]);
+    const east = t.east_m ?? t.position_m?.map((p) => p[1]);
+    const range = t.downrange_m ?? t.range_m;
+    lineChart(traj.side, [{ label: "flight", x: (range ?? east).map((v) => v / 1000), y: t.altitude_m.map((v) => v / 1000) }],
+      { title: "Trajectory", x: range ? "downrange (km)" : "east (km)", y: "altitude (km)" });
+    if (north && east) {
+      lineChart(traj.ground, [{ label: "ground track", x: east.map((v) => v / 1000), y: north.map((v) => v / 1000) }],
+        { title: "Ground track", x: "east (km)", y: "north (km)" });
+    }
+  } else {
+    traj.side.replaceChildren(h("p", { class: "muted" }, "The service returned no trajectory for this check."));
+  }
+}
