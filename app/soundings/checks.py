@@ -57,7 +57,8 @@ def value_problems(line: np.ndarray, height_m: np.ndarray, pressure_pa: np.ndarr
     each(np.isfinite(pressure_pa) & ((pressure_pa <= 0) | (pressure_pa > MAX_PRESSURE_PA)), "pressure",
          pressure_pa, f"0 to {MAX_PRESSURE_PA / 100:g} hPa (wrong units or swapped columns?)", 0.01)
     each(np.isfinite(height_m) & (height_m > MAX_HEIGHT_MSL_M), "height", height_m,
-         f"below {MAX_HEIGHT_MSL_M / 1000:g} km, higher than any balloon{height_unit_note}")
+         f"below {MAX_HEIGHT_MSL_M / 1000:g} km, higher than any balloon rises (wrong units?"
+         f"{height_unit_note})")
     return problems
 
 

@@ -85,7 +85,7 @@ def read_generic(src: SourceText) -> ParsedLevels:
     s_factor = SPEED_UNITS[by_kind["speed"].unit or ""]
     p_col, t_col = by_kind.get("pressure"), by_kind.get("temperature")
     if h_unit == "m":
-        parsed.height_unit_note = " (the header says metres: are they feet?)"
+        parsed.height_unit_note = " the header says metres: are they feet?"
     for n in range(start + 1, len(lines)):
         text = lines[n].strip()
         if not text or text.startswith("#"):
