@@ -1,0 +1,422 @@
+"""Calibrate named vehicle parameters against reference runs (least squares within bounds).
+
+Reference runs are flights at a launcher setting through one of the vehicle's design profiles
+(a surface speed from a direction given relative to the line of fire, psi_w = launcher azimuth -
+wind FROM direction), with measured or published gamma_p and gamma_y' at a time (t_e by default).
+Every evaluation flies all runs, and the gust runs of a sensitivity constraint, as one batched
+simulate() call. scipy.optimize.least_squares (trust region reflective) moves the parameters within
+their bounds; residuals are in degrees, constraints are scaled to count one tolerance as 1 deg.
+
+Parameters (PARAMETERS): scales are relative to the vehicle as given (1 = unchanged); lengths and
+gradients are absolute, in the unit their name carries.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from app.core import angles
+from app.core.flight import simulate
+from app.core.units import FT, SPEED_UNITS
+from app.core.vehicle import Vehicle, parse_vehicle
+from app.core.wind import WindProfile
+from app.errors import InputError
+
+Data = dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A named vehicle parameter: `apply` sets it on an SI vehicle dict, `read` gets its value."""
+
+    name: str
+    unit: str
+    description: str
+    apply: Callable[[Data, float], None]
+    read: Callable[[Vehicle], float]
+    default_bounds: tuple[float, float]
+
+
+def _scale_table(keys: tuple[str, ...], section: str = "aerodynamics") -> Callable[[Data, float], None]:
+    def apply(data: Data, value: float) -> None:
+        for key in keys:
+            if section == "stages":
+                for stage in data["stages"]:
+                    if stage.get(key) is not None:
+                        stage[key] = (np.asarray(stage[key]) * value).tolist()
+            elif data[section].get(key) is not None:
+                data[section][key] = (np.asarray(data[section][key]) * value).tolist()
+    return apply
+
+
+def _shift_cp(size_m: float) -> Callable[[Data, float], None]:
+    def apply(data: Data, value: float) -> None:
+        aero = data["aerodynamics"]
+        aero["center_of_pressure"] = (np.asarray(aero["center_of_pressure"])
+                                      + value * size_m).tolist()
+    return apply
+
+
+def _set_rail(size_m: float) -> Callable[[Data, float], None]:
+    def apply(data: Data, value: float) -> None:
+        data["launcher"]["rail_length"] = value * size_m
+    return apply
+
+
+def _linear_gradient(vehicle: Vehicle) -> tuple[float, float]:
+    """(gradient per m, cut altitude m) of a linear design shape; error for other shapes."""
+    dp = vehicle.wind_analysis.design_profile
+    if len(dp.altitude) != 2 or dp.cut_altitude is None:
+        raise InputError("design_gradient", dp.altitude,
+                         "a linear design profile (two shape nodes) with a cut altitude")
+    return (dp.factor[1] - 1.0) / dp.altitude[1], dp.cut_altitude
+
+
+def _set_gradient(size_per_m: float) -> Callable[[Data, float], None]:
+    def apply(data: Data, value: float) -> None:
+        dp = data["wind_analysis"]["design_profile"]
+        top = dp["altitude"][1]
+        dp["factor"] = [1.0, 1.0 + value * size_per_m * top]
+    return apply
+
+
+def _relative(vehicle: Vehicle) -> float:
+    """A scale or shift is measured from the vehicle as given: 1 (scales) is its starting value."""
+    return 1.0
+
+
+def _parameters() -> dict[str, Parameter]:
+    one = _relative
+    out = [
+        Parameter("normal_force_scale", "-", "multiplies C_N at every Mach and incidence",
+                  _scale_table(("normal_force",)), one, (0.5, 2.0)),
+        Parameter("axial_force_scale", "-", "multiplies C_A at every Mach and incidence",
+                  _scale_table(("axial_force",)), one, (0.5, 2.0)),
+        Parameter("pitch_damping_scale", "-", "multiplies C_mq and C_m_etadot (>= 0 keeps damping)",
+                  _scale_table(("pitch_damping", "pitch_damping_etadot")), one, (0.0, 4.0)),
+        Parameter("pitch_inertia_scale", "-", "multiplies the pitch (= yaw) inertia of every stage",
+                  _scale_table(("pitch_inertia",), "stages"), one, (0.5, 2.0)),
+        Parameter("jet_damping_scale", "-", "multiplies the jet-damping coefficient",
+                  _scale_table(("jet_damping",), "stages"), one, (0.0, 3.0)),
+    ]
+    for unit, size in (("m", 1.0), ("ft", FT)):
+        out.append(Parameter(f"cp_shift_{unit}", unit,
+                             "moves the centre of pressure aft (+) at every Mach and incidence",
+                             _shift_cp(size), lambda v: 0.0, (-2.0 / size, 2.0 / size)))
+        out.append(Parameter(f"rail_length_{unit}", unit, "launcher rail length", _set_rail(size),
+                             lambda v, s=size: v.launcher.rail_length / s, (0.0, 30.0 / size)))
+    for unit, size_per_m in (("per_km", 1e-3), ("per_kft", 1e-3 / FT)):
+        out.append(Parameter(
+            f"design_gradient_{unit}", f"1/{unit[4:]}",
+            "slope of the linear design profile shape s(h) = 1 + g h (per unit surface speed)",
+            _set_gradient(size_per_m),
+            lambda v, s=size_per_m: _linear_gradient(v)[0] / s, (0.0, 0.5 / (size_per_m * 1e3))))
+    return {p.name: p for p in out}
+
+
+PARAMETERS: dict[str, Parameter] = _parameters()
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A parameter to fit and its bounds (in the parameter's unit)."""
+
+    parameter: Parameter
+    low: float
+    high: float
+
+
+def parse_fit(text: str) -> Fit:
+    """'NAME' or 'NAME=LOW:HIGH' into a Fit (default bounds from the parameter)."""
+    name, _, bounds = text.partition("=")
+    name = name.strip()
+    if name not in PARAMETERS:
+        raise InputError("--fit", text, f"one of {', '.join(sorted(PARAMETERS))}")
+    param = PARAMETERS[name]
+    low, high = param.default_bounds
+    if bounds:
+        try:
+            low_text, high_text = bounds.split(":")
+            low, high = float(low_text), float(high_text)
+        except ValueError:
+            raise InputError("--fit", text, "NAME=LOW:HIGH with two numbers") from None
+    if not low < high:
+        raise InputError("--fit", text, "bounds with LOW < HIGH")
+    return Fit(param, low, high)
+
+
+def apply_parameters(vehicle: Vehicle, values: dict[str, float]) -> Vehicle:
+    """A new vehicle with the named parameters set (values in the parameters' units)."""
+    data = vehicle.model_dump(mode="json")
+    for name, value in values.items():
+        PARAMETERS[name].apply(data, float(value))
+    return parse_vehicle(data)
+
+
+# -- reference runs ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RunSet:
+    """Reference runs, arrays (n,): launcher setting, design-profile wind, targets (NaN: none)."""
+
+    run: np.ndarray
+    elevation_deg: np.ndarray
+    azimuth_deg: np.ndarray  # NaN: the vehicle's nominal azimuth
+    psi_w_deg: np.ndarray
+    profile_m_s: np.ndarray
+    gamma_p_deg: np.ndarray
+    gamma_y_prime_deg: np.ndarray
+    time_s: np.ndarray  # NaN: the vehicle's t_e
+
+    def __len__(self) -> int:
+        return int(self.run.size)
+
+
+def read_runs_csv(text: str, source: str = "runs") -> RunSet:
+    """Parse a runs table (Table I's columns; '#' lines are comments).
+
+    Required: launch_elevation_deg, psi_w_deg, a profile speed column profile_<unit>
+    (profile_ft_s, profile_m_s, profile_kt, ...), and gamma_p_te_deg and/or
+    gamma_y_prime_te_deg (blank: no target). Optional: run, launch_azimuth_deg, time_s.
+    """
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    rows = list(csv.DictReader(io.StringIO("\n".join(lines))))
+    if not rows:
+        raise InputError(source, "no rows", "a CSV with a header and at least one run")
+    header = set(rows[0])
+    speed_cols = [c for c in header if c.startswith("profile_")
+                  and c[8:].replace("_", "/") in SPEED_UNITS]
+    missing = {"launch_elevation_deg", "psi_w_deg"} - header
+    if missing or len(speed_cols) != 1:
+        raise InputError(source, sorted(header), "columns launch_elevation_deg, psi_w_deg and "
+                         "one profile_<unit> (profile_ft_s, profile_m_s, profile_kt, ...)")
+    if not header & {"gamma_p_te_deg", "gamma_y_prime_te_deg"}:
+        raise InputError(source, sorted(header), "a gamma_p_te_deg or gamma_y_prime_te_deg column")
+    speed_unit = SPEED_UNITS[speed_cols[0][8:].replace("_", "/")]
+
+    def column(name: str, row: dict[str, str], line: int, default: float = np.nan) -> float:
+        text_value = (row.get(name) or "").strip()
+        if not text_value:
+            return default
+        try:
+            return float(text_value)
+        except ValueError:
+            raise InputError(f"{source} row {line} {name}", text_value, "a number") from None
+
+    cols: dict[str, list[float]] = {k: [] for k in ("run", "el", "az", "psi", "v", "gp", "gy", "t")}
+    for i, row in enumerate(rows, start=1):
+        cols["run"].append(column("run", row, i, float(i)))
+        cols["el"].append(column("launch_elevation_deg", row, i))
+        cols["az"].append(column("launch_azimuth_deg", row, i))
+        cols["psi"].append(column("psi_w_deg", row, i))
+        cols["v"].append(column(speed_cols[0], row, i) * speed_unit)
+        cols["gp"].append(column("gamma_p_te_deg", row, i))
+        cols["gy"].append(column("gamma_y_prime_te_deg", row, i))
+        cols["t"].append(column("time_s", row, i))
+        for key, name in (("el", "launch_elevation_deg"), ("psi", "psi_w_deg"),
+                          ("v", speed_cols[0])):
+            if not np.isfinite(cols[key][-1]):
+                raise InputError(f"{source} row {i} {name}", row.get(name), "a number")
+    arr = {k: np.asarray(v, dtype=float) for k, v in cols.items()}
+    return RunSet(arr["run"].astype(int), arr["el"], arr["az"], arr["psi"], arr["v"], arr["gp"],
+                  arr["gy"], arr["t"])
+
+
+def read_runs_file(path: str | Path) -> RunSet:
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("--runs", str(path), "an existing CSV file of reference runs")
+    return read_runs_csv(p.read_text(), source=str(p))
+
+
+# -- evaluation ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SensitivityShare:
+    """Constraint: the share of the wind sensitivity below altitude_m is `share` (+- tolerance).
+
+    Measured with two gust runs of the vehicle's gust speed from the left at the nominal setting,
+    from the cg's height on the launcher and from altitude_m: share = 1 - R(altitude) / R(ground).
+    """
+
+    altitude_m: float
+    share: float
+    tolerance: float = 0.02
+
+
+@dataclass(frozen=True)
+class AltitudeAtTe:
+    """Constraint: the calm nominal flight is at altitude_m (+- tolerance_m) at t_e."""
+
+    altitude_m: float
+    tolerance_m: float = 300.0
+
+
+@dataclass
+class Evaluation:
+    """One batched flight of the runs: (n,) angles at their times, and the constraint values."""
+
+    gamma_p_deg: np.ndarray
+    gamma_y_prime_deg: np.ndarray
+    share_below: float | None = None
+    nominal_altitude_m: float | None = None
+    notes: list[str] = field(default_factory=list)
+
+
+def run_winds(vehicle: Vehicle, runs: RunSet) -> tuple[np.ndarray, list[WindProfile]]:
+    """Launcher azimuths (n,) and the design-profile winds of the runs."""
+    azimuth = np.where(np.isfinite(runs.azimuth_deg), runs.azimuth_deg, vehicle.nominal.azimuth_deg)
+    winds = [vehicle.design_wind(float(v), float(az - psi)) if v > 0 else WindProfile.calm()
+             for v, az, psi in zip(runs.profile_m_s, azimuth, runs.psi_w_deg, strict=True)]
+    return azimuth, winds
+
+
+def evaluate(vehicle: Vehicle, runs: RunSet, share: SensitivityShare | None = None) -> Evaluation:
+    """Fly every run, the calm nominal flight and the constraint's gust runs in one simulate()."""
+    t_e = vehicle.t_e_s()
+    times = np.where(np.isfinite(runs.time_s), runs.time_s, np.nan if t_e is None else t_e)
+    if not np.all(np.isfinite(times)):
+        raise InputError("time_s", "missing", "a time_s column or a vehicle with a fixed t_e")
+    output_times = np.unique(times if t_e is None else np.append(times, t_e))
+    azimuth, winds = run_winds(vehicle, runs)
+    az0, el0 = vehicle.nominal.azimuth_deg, vehicle.nominal.elevation_deg
+    extra = [WindProfile.calm()]  # the nominal flight, always: its altitude and gamma_p at t_e
+    if share is not None:
+        gust = vehicle.wind_analysis.gust_speed
+        extra += [WindProfile.step_gust(h, gust, az0 - 90.0)
+                  for h in (vehicle.launcher.cg_height, share.altitude_m)]
+    winds = winds + extra
+    azimuth = np.concatenate([azimuth, [az0] * len(extra)])
+    elevation = np.concatenate([runs.elevation_deg, [el0] * len(extra)])
+    result = simulate(vehicle, elevation, azimuth, winds, times_s=output_times)
+    k = np.searchsorted(output_times, times)
+    n = len(runs)
+    idx = np.arange(n)
+    notes = [f"run {runs.run[i]}: " + "; ".join(result.warnings(i))
+             for i in range(len(result)) if i < n and not result.ok[i]]
+    evaluation = Evaluation(result.gamma_p_deg[idx, k], result.gamma_y_prime_deg[idx, k], notes=notes)
+    if t_e is None:
+        return evaluation
+    k_e = int(np.searchsorted(output_times, t_e))
+    if k_e >= output_times.size or output_times[k_e] != t_e:
+        return evaluation
+    evaluation.nominal_altitude_m = float(result.altitude_m[n, k_e])
+    if share is not None:
+        gamma_p_nominal = result.gamma_p_deg[n, k_e]
+        response = -angles.gamma_y_prime_from_ground_deg(result.gamma_y_deg[n + 1:n + 3, k_e],
+                                                         gamma_p_nominal)
+        evaluation.share_below = float(1.0 - response[1] / response[0])
+    return evaluation
+
+
+def residuals(runs: RunSet, evaluation: Evaluation, share: SensitivityShare | None = None,
+              altitude: AltitudeAtTe | None = None) -> np.ndarray:
+    """Differences (deg) of every present target, then each constraint in its tolerances."""
+    parts = []
+    for sim, ref in ((evaluation.gamma_p_deg, runs.gamma_p_deg),
+                     (evaluation.gamma_y_prime_deg, runs.gamma_y_prime_deg)):
+        have = np.isfinite(ref)
+        diff = np.where(np.isfinite(sim[have]), sim[have] - ref[have], 90.0)
+        parts.append(diff)
+    if share is not None and evaluation.share_below is not None:
+        parts.append(np.array([(evaluation.share_below - share.share) / share.tolerance]))
+    if altitude is not None:
+        if evaluation.nominal_altitude_m is None:
+            raise InputError("altitude constraint", "no t_e", "a vehicle with a fixed t_e")
+        parts.append(np.array([(evaluation.nominal_altitude_m - altitude.altitude_m)
+                               / altitude.tolerance_m]))
+    return np.concatenate(parts)
+
+
+@dataclass
+class CalibrationResult:
+    """Before and after: the vehicles, the parameter values, the evaluations and the fit's cost."""
+
+    vehicle_before: Vehicle
+    vehicle_after: Vehicle
+    values_before: dict[str, float]
+    values_after: dict[str, float]
+    before: Evaluation
+    after: Evaluation
+    cost_before: float
+    cost_after: float
+    evaluations: int
+    message: str
+    at_bound: list[str]
+
+
+def calibrate(vehicle: Vehicle, runs: RunSet, fits: list[Fit],
+              share: SensitivityShare | None = None, altitude: AltitudeAtTe | None = None,
+              max_evaluations: int = 400,
+              progress: Callable[[int, float], None] | None = None) -> CalibrationResult:
+    """Least squares over the fitted parameters within their bounds (scaled to 0..1)."""
+    if not fits:
+        raise InputError("--fit", [], "at least one parameter to fit")
+    names = [f.parameter.name for f in fits]
+    if len(set(names)) != len(names):
+        raise InputError("--fit", names, "each parameter at most once")
+    start = np.array([f.parameter.read(vehicle) for f in fits])
+    low = np.array([f.low for f in fits])
+    high = np.array([f.high for f in fits])
+    span = high - low
+    x0 = np.clip((start - low) / span, 1e-6, 1 - 1e-6)
+    count = [0]
+
+    def values_of(x: np.ndarray) -> dict[str, float]:
+        return {n: float(low[i] + x[i] * span[i]) for i, n in enumerate(names)}
+
+    def fun(x: np.ndarray) -> np.ndarray:
+        count[0] += 1
+        try:
+            trial = apply_parameters(vehicle, values_of(x))
+        except InputError:
+            return np.full(n_res, 90.0)  # an unphysical vehicle: the worst residual
+        r = residuals(runs, evaluate(trial, runs, share), share, altitude)
+        if progress is not None:
+            progress(count[0], float(np.sqrt(np.mean(r**2))))
+        return r
+
+    before = evaluate(vehicle, runs, share)
+    r0 = residuals(runs, before, share, altitude)
+    n_res = r0.size
+    sol = least_squares(fun, x0, bounds=(0.0, 1.0), diff_step=1e-3, x_scale=1.0,
+                        max_nfev=max_evaluations, xtol=1e-6, ftol=1e-8)
+    values_after = values_of(sol.x)
+    after_vehicle = apply_parameters(vehicle, values_after)
+    after = evaluate(after_vehicle, runs, share)
+    at_bound = [n for i, n in enumerate(names) if sol.x[i] < 1e-3 or sol.x[i] > 1 - 1e-3]
+    return CalibrationResult(vehicle, after_vehicle, values_of(x0), values_after, before, after,
+                             0.5 * float(np.sum(r0**2)), float(sol.cost), count[0],
+                             str(sol.message), at_bound)
+
+
+def rms_max(sim: np.ndarray, ref: np.ndarray) -> tuple[float, float]:
+    """RMS and largest absolute difference over the present targets (deg)."""
+    have = np.isfinite(ref)
+    if not have.any():
+        return float("nan"), float("nan")
+    d = sim[have] - ref[have]
+    return float(np.sqrt(np.mean(d**2))), float(np.max(np.abs(d)))
+
+
+def plausibility(vehicle: Vehicle, incidence_deg: float = 2.5,
+                 max_mach: float = 4.0) -> dict[str, float]:
+    """Static margin (calibres; x_cp - x_cg over the body diameter) over Mach up to max_mach and
+    the first stage's cg history, at a small incidence, and the range of the pitch damping."""
+    aero = vehicle.aerodynamics
+    eta = np.asarray(aero.incidence_deg)
+    keep = np.asarray(aero.mach) <= max_mach
+    xcp = np.array([np.interp(incidence_deg, eta, row)
+                    for row, k in zip(aero.center_of_pressure, keep, strict=True) if k])
+    cg = np.asarray(vehicle.stages[0].cg_from_nose)
+    margin = (xcp[:, None] - cg[None, :]) / vehicle.body_diameter
+    damping = np.asarray(aero.pitch_damping)[keep]
+    return {"static_margin_min_calibres": float(margin.min()),
+            "static_margin_max_calibres": float(margin.max()),
+            "pitch_damping_min": float(damping.min()), "pitch_damping_max": float(damping.max())}
