@@ -14,7 +14,7 @@ def _root() -> None:
 
 
 #: modules under app/cli that register commands on `cli` when imported
-COMMAND_MODULES: tuple[str, ...] = ("simulate", "serve", "sounding", "method")
+COMMAND_MODULES: tuple[str, ...] = ("simulate", "serve", "sounding", "method", "calibrate")
 
 
 def main() -> None:
