@@ -18,6 +18,7 @@ from app.core.wind import WindProfile
 from app.method.newton import solve_settings
 from app.method.nominal import Nominal
 from app.method.progress import CancelFn, ProgressFn
+from app.method.table import azimuth_within
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,7 @@ def direct_solve(vehicle: Vehicle, wind_profile: WindProfile, nominal: Nominal, 
     if not lo <= el <= hi:
         flags.append(f"elevation_outside_limits: {el:.2f} deg, the launcher allows {lo:g}..{hi:g}")
     alo, ahi = vehicle.launcher.azimuth_limits_deg
-    if ahi - alo < 360 and np.mod(az - alo, 360.0) > ahi - alo:
+    if not azimuth_within(az, (alo, ahi)):
         flags.append(f"azimuth_outside_limits: {az:.2f} deg, the launcher allows {alo:g}..{ahi:g}")
     return DirectSolution(el, az, bool(res.converged[0]), int(res.iterations[0]),
                           float(res.residual_gamma_p_deg[0]), float(res.residual_azimuth_deg[0]),

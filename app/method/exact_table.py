@@ -32,6 +32,7 @@ from app.method.table import (
     STATUS_OUTSIDE_LIMITS,
     CompensationTable,
     TableRow,
+    azimuth_within,
     mirrored_row,
 )
 
@@ -55,9 +56,7 @@ def _solve_points(analysis: VehicleAnalysis, speed_m_s: np.ndarray, rel_deg: np.
     la = v.launcher
     lo, hi = la.elevation_limits_deg
     outside = (res.elevation_deg < lo - 1e-9) | (res.elevation_deg > hi + 1e-9)
-    alo, ahi = la.azimuth_limits_deg
-    if ahi - alo < 360:
-        outside |= np.mod(res.azimuth_deg - alo, 360.0) > ahi - alo
+    outside |= ~azimuth_within(res.azimuth_deg, la.azimuth_limits_deg)
     status = np.where((status == STATUS_OK) & outside, STATUS_OUTSIDE_LIMITS, status)
     return {"values": np.c_[res.elevation_deg, off], "status": status.astype(int),
             "residual_gamma_p_deg": res.residual_gamma_p_deg,

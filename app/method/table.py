@@ -246,11 +246,19 @@ def _within(value: float, limits: tuple[float, float]) -> bool:
     return limits[0] - 1e-9 <= value <= limits[1] + 1e-9
 
 
-def _within_azimuth(azimuth_deg: float, limits: tuple[float, float]) -> bool:
+def azimuth_within(azimuth_deg: np.ndarray | float, limits: tuple[float, float]) -> np.ndarray:
+    """Whether azimuths lie in the launcher's arc from limits[0] clockwise to limits[1] (an arc
+    may pass through north, e.g. (350, 10)); a span of 360 deg or more allows everything."""
     lo, hi = limits
+    az = np.asarray(azimuth_deg, float)
     if hi - lo >= 360.0:
-        return True
-    return float(np.mod(azimuth_deg - lo, 360.0)) <= hi - lo + 1e-9
+        return np.ones(az.shape, bool)
+    span = float(np.mod(hi - lo, 360.0))
+    return np.mod(az - lo, 360.0) <= span + 1e-9
+
+
+def _within_azimuth(azimuth_deg: float, limits: tuple[float, float]) -> bool:
+    return bool(azimuth_within(azimuth_deg, limits))
 
 
 def mirrored_row(half: TableRow) -> TableRow:

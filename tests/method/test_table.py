@@ -1,0 +1,75 @@
+"""Table lookup (METHOD 7c): interpolation, flags, firing azimuth, JSON round trip."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from app.errors import InputError
+from app.method import CompensationTable
+
+
+def test_lookup_at_grid_points_returns_the_grid(exact_table) -> None:
+    lam = exact_table.nominal.azimuth_deg
+    row = exact_table.rows[1]
+    for k in (0, 7, 30):
+        rel = row.relative_direction_deg[k]
+        s = exact_table.lookup(float(exact_table.speeds_m_s[1]), lam - rel)
+        assert s.launcher_elevation_deg == pytest.approx(row.elevation_deg[k], abs=1e-9)
+        assert s.azimuth_offset_deg == pytest.approx(row.azimuth_offset_deg[k], abs=1e-9)
+
+
+def test_calm_is_the_nominal_and_speed_interpolates(exact_table) -> None:
+    calm = exact_table.lookup(0.0, 123.0)
+    assert calm.launcher_elevation_deg == exact_table.nominal.elevation_deg
+    assert calm.launcher_azimuth_deg == pytest.approx(exact_table.nominal.azimuth_deg)
+    v0, v1 = exact_table.speeds_m_s[:2]
+    a, b = exact_table.lookup(v0, 40.0), exact_table.lookup(v1, 40.0)
+    mid = exact_table.lookup(0.5 * (v0 + v1), 40.0)
+    assert mid.launcher_elevation_deg == pytest.approx(
+        0.5 * (a.launcher_elevation_deg + b.launcher_elevation_deg))
+
+
+def test_one_table_serves_every_firing_azimuth(exact_table) -> None:
+    a = exact_table.lookup(7.0, 30.0, firing_azimuth_deg=0.0)
+    b = exact_table.lookup(7.0, 30.0 + 250.0, firing_azimuth_deg=250.0)
+    assert b.launcher_elevation_deg == pytest.approx(a.launcher_elevation_deg)
+    assert b.launcher_azimuth_deg == pytest.approx(np.mod(a.launcher_azimuth_deg + 250.0, 360.0))
+
+
+def test_wind_above_the_table_is_flagged_and_extrapolated(exact_table) -> None:
+    top = float(exact_table.speeds_m_s[-1])
+    at_top = exact_table.lookup(top, 10.0)
+    above = exact_table.lookup(top * 1.5, 10.0)
+    assert "wind_above_table" in above.flags and "wind_above_table" not in at_top.flags
+    assert abs(above.azimuth_offset_deg) > abs(at_top.azimuth_offset_deg)
+
+
+def test_outside_the_launcher_limits_is_flagged(exact_table) -> None:
+    narrow = CompensationTable.from_dict({**exact_table.to_dict(),
+                                          "azimuth_limits_deg": [350.0, 10.0]})
+    s = narrow.lookup(12.0, 270.0, firing_azimuth_deg=0.0)  # wind from the left: aim right
+    assert s.launcher_azimuth_deg > 10.0
+    assert "azimuth_outside_limits" in s.flags
+    assert narrow.lookup(0.0, 0.0, firing_azimuth_deg=0.0).flags == []
+
+
+def test_json_round_trip_keeps_everything(exact_table) -> None:
+    text = exact_table.to_json()
+    back = CompensationTable.from_json(text)
+    assert back.to_dict() == json.loads(text)
+    assert back.vehicle["content_hash"] == exact_table.vehicle["content_hash"]
+    assert back.layers is not None and back.sensitivity is not None
+    assert back.lookup(5.5, 77.0).launcher_elevation_deg == exact_table.lookup(
+        5.5, 77.0).launcher_elevation_deg
+
+
+def test_bad_tables_and_winds_are_refused(exact_table) -> None:
+    with pytest.raises(InputError, match="not JSON"):
+        CompensationTable.from_json("{")
+    with pytest.raises(InputError, match="windcomp table"):
+        CompensationTable.from_json('{"format": "other"}')
+    with pytest.raises(InputError, match="wind speed"):
+        exact_table.lookup(-1.0, 0.0)
