@@ -39,6 +39,7 @@ class ParsedLevels:
     station: str | None = None
     time: str | None = None
     station_elevation_m: float | None = None  # stated in the file's metadata
+    station_elevation_from: str = "stated in the file"  # where that came from, for the warning
     launcher_elevation_m: float | None = None  # stated in the file (generic CSV comments)
     warnings: list[str] = field(default_factory=list)
     height_unit_note: str = ""  # added to "height too large" errors, e.g. "(heights read as m)"
@@ -142,7 +143,7 @@ def _heights(parsed: ParsedLevels, height_m: np.ndarray, line: np.ndarray, launc
                             f"(line {int(line[0])})")
         return height_m.copy(), msl, launcher, None
     if parsed.station_elevation_m is not None:
-        station, said = float(parsed.station_elevation_m), "stated in the file"
+        station, said = float(parsed.station_elevation_m), parsed.station_elevation_from
     else:
         station, said = float(height_m[0]), f"its lowest level, line {int(line[0])}"
     if launcher_elevation_m is None:

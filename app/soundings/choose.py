@@ -32,7 +32,9 @@ def choose(candidates: Sequence[Candidate], time: str | None, source: str) -> tu
     """
     warnings = [f"the sounding at {c.time} (line {c.line}) is incomplete: {c.problem}"
                 for c in candidates if c.problem]
-    times = ", ".join(str(c.time) for c in candidates)
+    if len(warnings) > 5:
+        warnings = [*warnings[:4], f"... and {len(warnings) - 4} more incomplete soundings"]
+    times = _summary([str(c.time) for c in candidates])
     if time is not None:
         want = time_digits(time)
         if len(want) < 8:
@@ -56,3 +58,10 @@ def choose(candidates: Sequence[Candidate], time: str | None, source: str) -> tu
         warnings.append(f"{len(candidates)} soundings in the file ({times}); took the latest complete one, "
                         f"{candidates[index].time}; choose another by its time")
     return index, warnings
+
+
+def _summary(times: list[str], limit: int = 8) -> str:
+    """The times for a message: all of a few, or the first and last few of many."""
+    if len(times) <= limit:
+        return ", ".join(times)
+    return ", ".join(times[:3]) + f", ... ({len(times) - 6} more) ..., " + ", ".join(times[-3:])

@@ -81,13 +81,7 @@ def read_sounding(source: str | Path | bytes, *, filename: str | None = None, fo
     fmt = format_name(format) if format else detect_format(src.text, src.name)
     if time is not None and fmt not in ("igra2", "wyoming_list"):
         raise SoundingError("time", time, f"no time choice: a {fmt} file holds one sounding")
-    try:
-        parsed = parse(src, fmt, time)
-    except SoundingError:
-        raise
-    except (ValueError, IndexError, KeyError) as exc:  # a damaged file that slipped past the checks
-        raise SoundingError("file", src.name, f"a readable {FORMATS[fmt]} file ({exc})") from None
-    sounding = build_sounding(parsed, launcher_elevation_m)
+    sounding = build_sounding(parse(src, fmt, time), launcher_elevation_m)
     if h_e_m is not None:
         sounding.warnings.extend(sounding.check(h_e_m))
     return sounding

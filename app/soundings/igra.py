@@ -108,5 +108,6 @@ def _level(line: str, line_no: int, parsed: ParsedLevels) -> None:
              for name, (a, b) in _FIELDS.items()}
     if line[1] == "1" and math.isfinite(value["height"]):  # the surface level
         parsed.station_elevation_m = value["height"]
+        parsed.station_elevation_from = f"the surface level, line {line_no}"
     parsed.add(line_no, value["height"], value["pressure"], value["temperature"] / 10.0 + 273.15,
                value["direction"], value["speed"] / 10.0)

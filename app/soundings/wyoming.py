@@ -55,6 +55,7 @@ def read_list(src: SourceText, time: str | None = None) -> ParsedLevels:
     elevation = _ELEVATION.search("\n".join(raw_lines[start:end]))
     if elevation:
         parsed.station_elevation_m = float(elevation.group(1))
+        parsed.station_elevation_from = "the page's station information"
     _table(lines, start, end, parsed)
     return parsed
 

@@ -24,6 +24,7 @@ def test_latest_complete_sounding_by_default(soundings_dir: Path) -> None:
     assert any("3 soundings" in w and "latest complete" in w for w in s.warnings)
     # line 161 (surface, level type 21): 1008.40 hPa, 12 m, -1.7 C, 20 deg, 7.2 m/s
     assert s.launcher_elevation_m == 12.0
+    assert any("12 m above sea level (the surface level, line 161)" in w for w in s.warnings)
     assert (s.altitude_m[0], s.speed_m_s[0], s.from_deg[0]) == (0.0, pytest.approx(7.2), 20.0)
     assert s.pressure_pa[0] == 100_840.0 and s.temperature_k[0] == pytest.approx(271.45)
     # line 162: 1000 hPa at 79 m, 20 deg, 7.7 m/s; line 163: 964.1 hPa at 368 m, 21 deg, 9.3 m/s
@@ -83,3 +84,13 @@ def test_no_complete_sounding(tmp_path: Path, example_lines: Callable[[str], lis
     path.write_text("".join(lines[:100]))  # the 00Z sounding cut after 99 of its 158 levels
     with pytest.raises(SoundingError, match="announces 158 levels but only 99 follow"):
         read_sounding(path)
+
+
+def test_many_soundings_are_summarised(tmp_path: Path, example_lines: Callable[[str], list[str]]) -> None:
+    block = "".join(example_lines(IGRA)[:159])  # the complete 00Z sounding
+    path = tmp_path / "many.txt"
+    path.write_text("".join(block.replace("2010 06 01 00", f"2010 06 {day:02d} 00") for day in range(1, 21)))
+    s = read_sounding(path)
+    assert s.time == "2010-06-20T00:00Z"
+    summary = next(w for w in s.warnings if "20 soundings" in w)
+    assert "(14 more)" in summary and len(summary) < 300
