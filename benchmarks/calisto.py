@@ -309,14 +309,21 @@ def table_times_s(curve_t: np.ndarray, step_s: float = 0.1, hold_until_s: float 
 
 
 # -- the vehicle and the wind ------------------------------------------------------------------
-def vehicle_dict(data_dir: Path = DATA_DIR) -> dict[str, Any]:
-    """The windcomp vehicle file (SI) of the Calisto."""
+def vehicle_dict(data_dir: Path = DATA_DIR, damping_about_time_s: float | None = None,
+                 with_jet_damping: bool = True) -> dict[str, Any]:
+    """The windcomp vehicle file (SI) of the Calisto.
+
+    damping_about_time_s: the time whose cg C_mq is taken about (None: the burnt-out cg);
+    with_jet_damping: include the rate terms of the variable-mass equations (see jet_damping).
+    The two options exist to measure how much the comparison depends on them.
+    """
     curve_t, curve_f = read_thrust_curve(data_dir / THRUST_FILE)
     mach, cd = read_drag_curve(data_dir / DRAG_FILE)
     props = mass_properties(curve_t, curve_f, table_times_s(curve_t))
     slope, x_cp = normal_slope_and_cp(mach)
     incidence_deg = np.array([0.0, 180.0])  # every coefficient is linear in the incidence
-    burnt_cg = float(props.cg_from_nose_m[-1])
+    damping_cg = float(props.cg_from_nose_m[-1] if damping_about_time_s is None else
+                       np.interp(damping_about_time_s, props.time_s, props.cg_from_nose_m))
     return {
         "name": "calisto",
         "description": "RocketPy's Calisto example rocket with the Cesaroni M1670 (benchmarks/calisto.py)",
@@ -333,7 +340,7 @@ def vehicle_dict(data_dir: Path = DATA_DIR) -> dict[str, Any]:
             "roll_inertia": props.roll_inertia.tolist(),
             "pitch_inertia": props.pitch_inertia.tolist(),
             "thrust": props.thrust_n.tolist(),
-            "jet_damping": jet_damping(props).tolist(),
+            "jet_damping": jet_damping(props).tolist() if with_jet_damping else None,
         }],
         "aerodynamics": {
             "mach": mach.tolist(),
@@ -341,7 +348,7 @@ def vehicle_dict(data_dir: Path = DATA_DIR) -> dict[str, Any]:
             "normal_force": np.outer(slope, np.radians(incidence_deg)).tolist(),
             "axial_force": np.outer(cd, np.ones(incidence_deg.size)).tolist(),
             "center_of_pressure": np.outer(x_cp, np.ones(incidence_deg.size)).tolist(),
-            "pitch_damping": pitch_damping(mach, burnt_cg).tolist(),
+            "pitch_damping": pitch_damping(mach, damping_cg).tolist(),
         },
         "launcher": {"rail_length": EFFECTIVE_RAIL_LENGTH_M, "cg_height": CG_HEIGHT_M},
         "nominal": {"elevation_deg": INCLINATION_DEG, "azimuth_deg": HEADING_DEG},
@@ -349,9 +356,9 @@ def vehicle_dict(data_dir: Path = DATA_DIR) -> dict[str, Any]:
     }
 
 
-def build_vehicle(data_dir: Path = DATA_DIR) -> Vehicle:
-    """The Calisto as a validated windcomp Vehicle."""
-    return parse_vehicle(vehicle_dict(data_dir))
+def build_vehicle(data_dir: Path = DATA_DIR, **options: Any) -> Vehicle:
+    """The Calisto as a validated windcomp Vehicle (options: see vehicle_dict)."""
+    return parse_vehicle(vehicle_dict(data_dir, **options))
 
 
 def wind_nodes() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -6,17 +6,19 @@ inputs), one wind (12 m/s from 270 deg at the surface growing linearly to 50 m/s
 each tool sees them, apogee, its time and position, the flight-path angles of METHOD section 2 at
 several times, their differences, the wall time per trajectory and the ratio.
 
-RocketPy is flown twice: as released, and with the lever-arm sign of its variable-mass equations
-corrected (RocketPy issue #1186, pull request #1196; see benchmarks/README.md), which is where the
-two models coincide. RocketPy is an optional benchmark dependency: pip install '.[bench]'.
+RocketPy is flown twice: as released, and with two corrections of its variable-mass equations
+(RocketPy issue #1186 with pull request #1196, and pull request #1188; see benchmarks/README.md),
+which is where the two models coincide. --diagnose adds the runs that attribute each difference.
+RocketPy is an optional benchmark dependency: pip install '.[bench]'.
 
-    .venv/bin/python benchmarks/compare_rocketpy.py [--batch 256] [--repeats 5]
+    .venv/bin/python benchmarks/compare_rocketpy.py [--batch 256] [--repeats 5] [--diagnose]
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.metadata
+import os
 import statistics
 import sys
 import time
@@ -109,17 +111,20 @@ def fly_windcomp(vehicle: Vehicle, wind: WindProfile, elevation_deg: float | np.
 
 
 # -- RocketPy ---------------------------------------------------------------------------------
-def rocketpy_setup(corrected: bool) -> tuple[Callable[[], Any], Any, Any]:
+def rocketpy_setup(fix_lever_arm: bool = True, fix_nozzle_gyration: bool = True,
+                   exact_sound_speed: bool = False) -> tuple[Callable[[], Any], Any, Any]:
     """(fly, rocket, environment): fly() runs one RocketPy Flight of the Calisto to apogee.
 
     Flat, non-rotating Earth and constant gravity as in windcomp: the Earth's rotation vector is
     zeroed (RocketPy otherwise adds Coriolis terms) and gravity is the standard 9.80665 m/s^2.
-    corrected=True applies two corrections of RocketPy's variable-mass equations, proposed or made
-    upstream after 1.13: the two position vectors u_dot_generalized reads with the wrong sense
-    (centre of mass and nozzle relative to the centre of dry mass; issue #1186, PR #1196) and the
-    nozzle gyration tensor's parallel-axis term, a quarter of its value (PR #1188).
+    Corrections of RocketPy 1.13's variable-mass equations (u_dot_generalized):
+    fix_lever_arm flips the two position vectors it reads with the wrong sense (centre of mass and
+    nozzle relative to the centre of dry mass; issue #1186, PR #1196); fix_nozzle_gyration restores
+    the nozzle gyration tensor's parallel-axis term, a quarter of its value in 1.13 (PR #1188).
+    exact_sound_speed replaces RocketPy's speed of sound, linear between the standard atmosphere's
+    layer bases, by sqrt(gamma R T) on a 10 m grid (a diagnostic).
     """
-    from rocketpy import Environment, Flight, Rocket, SolidMotor
+    from rocketpy import Environment, Flight, Function, Rocket, SolidMotor
     from rocketpy.mathutils.vector_matrix import Matrix
 
     data = calisto.DATA_DIR
@@ -154,22 +159,29 @@ def rocketpy_setup(corrected: bool) -> tuple[Callable[[], Any], Any, Any]:
                                 position=calisto.FIN_LEADING_EDGE_Z_M, cant_angle=0.0)
     rocket.add_tail(top_radius=calisto.TAIL_TOP_RADIUS_M, bottom_radius=calisto.TAIL_BOTTOM_RADIUS_M,
                     length=calisto.TAIL_LENGTH_M, position=calisto.TAIL_TOP_Z_M)
+    corrected = fix_lever_arm or fix_nozzle_gyration
     if corrected and _version_tuple(importlib.metadata.version("rocketpy")) > VERIFIED_ROCKETPY:
         raise RuntimeError(
             f"the corrections are verified against RocketPy {'.'.join(map(str, VERIFIED_ROCKETPY))}; "
             "check RocketPy issue #1186 and PRs #1188 and #1196 for this version before applying them")
-    if corrected:  # PR #1196: vectors from the centre of dry mass, as the equations read them
+    if fix_lever_arm:  # PR #1196: vectors from the centre of dry mass, as the equations read them
         rocket.com_to_cdm_function = -1 * rocket.com_to_cdm_function
         rocket.nozzle_to_cdm = -rocket.nozzle_to_cdm
-        # PR #1188: the nozzle's parallel-axis term is l^2, not l^2 / 4
+    if fix_nozzle_gyration:  # PR #1188: the nozzle's parallel-axis term is l^2, not l^2 / 4
         axial = 0.5 * rocket.motor.nozzle_radius**2
         transverse = 0.5 * axial + rocket.nozzle_to_cdm**2
         rocket.nozzle_gyration_tensor = Matrix([[transverse, 0, 0], [0, transverse, 0], [0, 0, axial]])
 
-    def fly() -> Any:
+    if exact_sound_speed:
+        grid = np.arange(0.0, 20_000.0, 10.0)
+        sound = np.sqrt(1.4 * env.air_gas_constant * np.array([env.temperature(h) for h in grid]))
+        env.speed_of_sound = Function(np.column_stack([grid, sound]), interpolation="linear",
+                                      extrapolation="constant")
+
+    def fly(**options: Any) -> Any:  # options: Flight's, such as rtol
         return Flight(rocket=rocket, environment=env, rail_length=calisto.RAIL_LENGTH_M,
                       inclination=calisto.INCLINATION_DEG, heading=calisto.HEADING_DEG,
-                      terminate_on_apogee=True)
+                      terminate_on_apogee=True, **options)
 
     return fly, rocket, env
 
@@ -257,6 +269,36 @@ def print_comparison(ours: Trajectory, theirs: list[tuple[str, Trajectory]]) -> 
     return verdict
 
 
+def diagnose(ours: Trajectory, wind: WindProfile, fixed: Trajectory) -> None:
+    """One model difference at a time, on either side: how far each moves the result."""
+    runs = [("windcomp as compared", ours)]
+    for label, options in (("windcomp without jet damping", {"with_jet_damping": False}),
+                           ("windcomp, C_mq about the launch cg", {"damping_about_time_s": 0.0})):
+        result = fly_windcomp(calisto.build_vehicle(**options), wind, calisto.INCLINATION_DEG)
+        runs.append((label, windcomp_trajectory(result)))
+    runs.append(("RocketPy+fixes (both)", fixed))
+    for label, setup, options in (
+            ("RocketPy 1.13 as released", {"fix_lever_arm": False, "fix_nozzle_gyration": False}, {}),
+            ("RocketPy + lever arm fix only", {"fix_nozzle_gyration": False}, {}),
+            ("RocketPy + nozzle gyration fix only", {"fix_lever_arm": False}, {}),
+            ("RocketPy+fixes, exact sound speed", {"exact_sound_speed": True}, {}),
+            ("RocketPy+fixes, rtol 1e-8", {}, {"rtol": 1e-8})):
+        fly, _, _ = rocketpy_setup(**setup)
+        runs.append((label, rocketpy_trajectory(fly(**options))))
+    print("\nDiagnosis (one difference at a time; max |angle diff| over the table's angles):")
+    print(f"  {'':36}{'apogee m':>9}{'north m':>9}{'east m':>9}{'gamma_p 22s':>12}{'vs windcomp':>12}"
+          f"{'vs RocketPy+fixes':>18}")
+    for label, run in runs:
+        print(f"  {label:36}{run.apogee_m:9.2f}{run.apogee_north_m:9.2f}{run.apogee_east_m:9.2f}"
+              f"{run.angles_deg(calisto.HEADING_DEG)['gamma_p'][-1]:12.3f}"
+              f"{_max_angle_diff_deg(run, ours):12.3f}{_max_angle_diff_deg(run, fixed):18.3f}")
+
+
+def _max_angle_diff_deg(a: Trajectory, b: Trajectory) -> float:
+    ours, theirs = a.angles_deg(calisto.HEADING_DEG), b.angles_deg(calisto.HEADING_DEG)
+    return max(float(np.max(np.abs(angles.wrap_deg(ours[k] - theirs[k])))) for k in ours)
+
+
 def _median_wall_s(fn: Callable[[], Any], repeats: int) -> float:
     walls = []
     for _ in range(repeats):
@@ -270,6 +312,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--batch", type=int, default=256, help="trajectories in the windcomp batch")
     parser.add_argument("--repeats", type=int, default=5, help="timed repetitions (median is shown)")
+    parser.add_argument("--diagnose", action="store_true",
+                        help="also fly the variants that attribute each difference")
     args = parser.parse_args(argv)
     if args.batch < 1 or args.repeats < 1:
         parser.error("--batch and --repeats must be at least 1")
@@ -281,8 +325,8 @@ def main(argv: list[str] | None = None) -> int:
 
     vehicle = calisto.build_vehicle()
     wind = calisto.comparison_wind()
-    fly_stock, rocket, env = rocketpy_setup(corrected=False)
-    fly_fixed, _, _ = rocketpy_setup(corrected=True)
+    fly_stock, rocket, env = rocketpy_setup(fix_lever_arm=False, fix_nozzle_gyration=False)
+    fly_fixed, _, _ = rocketpy_setup()
     print(f"Calisto, elevation {calisto.INCLINATION_DEG:g} deg toward azimuth {calisto.HEADING_DEG:g} "
           f"deg, rail {calisto.RAIL_LENGTH_M:g} m; wind {calisto.WIND_SURFACE_M_S:g} m/s from "
           f"{calisto.WIND_SURFACE_FROM_DEG:g} deg at the surface to {calisto.WIND_TOP_M_S:g} m/s from "
@@ -300,8 +344,11 @@ def main(argv: list[str] | None = None) -> int:
     fixed_flight = fly_fixed()
     print("\nResults (differences are windcomp minus RocketPy; angles of METHOD section 2, "
           f"launcher azimuth {calisto.HEADING_DEG:g} deg):")
+    fixed = rocketpy_trajectory(fixed_flight)
     verdict = print_comparison(ours, [("RocketPy", rocketpy_trajectory(stock_flight)),
-                                      ("RocketPy+fixes", rocketpy_trajectory(fixed_flight))])
+                                      ("RocketPy+fixes", fixed)])
+    if args.diagnose:
+        diagnose(ours, wind, fixed)
 
     rp_wall = _median_wall_s(fly_stock, args.repeats)
     single_wall = _median_wall_s(lambda: fly_windcomp(vehicle, wind, calisto.INCLINATION_DEG),
@@ -312,8 +359,8 @@ def main(argv: list[str] | None = None) -> int:
     import numba
 
     print(f"\nWall time per trajectory (median of {args.repeats}+ runs, {numba.get_num_threads()} "
-          "numba threads; RocketPy to apogee, windcomp to "
-          f"{END_TIME_S:g} s with {output_times_s().size} outputs):")
+          f"numba threads, {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}; RocketPy to "
+          f"apogee, windcomp to {END_TIME_S:g} s with {output_times_s().size} outputs):")
     print(f"  RocketPy                      {1e3 * rp_wall:10.2f} ms")
     print(f"  windcomp, single trajectory   {1e3 * single_wall:10.3f} ms   "
           f"{rp_wall / single_wall:8.0f} x faster")

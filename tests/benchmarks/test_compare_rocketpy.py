@@ -32,7 +32,7 @@ def rocketpy_fixed():
     pytest.importorskip("rocketpy", reason="RocketPy is an optional benchmark dependency ('.[bench]')")
     if not (calisto.DATA_DIR / calisto.THRUST_FILE).is_file():
         pytest.skip(f"Calisto data not found at {calisto.DATA_DIR} (set WINDCOMP_SHARED)")
-    return cr.rocketpy_setup(corrected=True)
+    return cr.rocketpy_setup()
 
 
 def test_rocketpy_sees_the_same_rocket(rocketpy_fixed) -> None:
