@@ -8,7 +8,7 @@ import typer
 
 from app.cli import cli
 from app.cli.common import print_json, reports_errors
-from app.soundings import FORMATS, Sounding, read_sounding
+from app.soundings import FORMATS, Sounding, merge_tower, read_sounding
 
 sounding_cli = typer.Typer(help="Read and check sounding files (" + ", ".join(FORMATS) + ").",
                            no_args_is_help=True)
@@ -17,14 +17,15 @@ cli.add_typer(sounding_cli, name="sounding")
 
 def inspect_record(sounding: Sounding) -> dict[str, Any]:
     """What `inspect` reports (keys carry units): the summary and the wind profile as flown."""
-    altitude_m, speed_m_s, from_deg = sounding.wind_levels()
+    index = sounding.wind_level_index()
     return {
         "format": sounding.format, "station": sounding.station, "time": sounding.time,
         "source": sounding.source, "launcher_elevation_m": sounding.launcher_elevation_m,
         "levels": len(sounding), "wind_levels": sounding.wind_level_count, "top_m": sounding.top_m,
         "warnings": list(sounding.warnings),
-        "profile": [{"altitude_m": float(h), "speed_m_s": float(s), "from_deg": float(d)}
-                    for h, s, d in zip(altitude_m, speed_m_s, from_deg, strict=True)],
+        "profile": [{"altitude_m": float(sounding.altitude_m[i]), "speed_m_s": float(sounding.speed_m_s[i]),
+                     "from_deg": float(sounding.from_deg[i]), "source": sounding.level_source[i]}
+                    for i in index],
     }
 
 
@@ -39,11 +40,16 @@ def inspect_command(
     time: Annotated[str | None, typer.Option(help="which sounding of several, e.g. 2010-06-01T12")] = None,
     h_e_m: Annotated[float | None, typer.Option(
         "--h-e", help="end of the wind-sensitive region above the launcher, m: check the wind there")] = None,
+    tower: Annotated[str | None, typer.Option(
+        help="a tower file (heights above the launcher) whose winds replace the lowest levels")] = None,
     json_output: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
 ) -> None:
     """Read FILE, check it and print its format, station, time, levels, warnings and wind profile."""
-    snd = read_sounding(file, format=format, launcher_elevation_m=launcher_elevation_m, time=time,
-                        h_e_m=h_e_m)
+    snd = read_sounding(file, format=format, launcher_elevation_m=launcher_elevation_m, time=time)
+    if tower is not None:
+        snd = merge_tower(snd, read_sounding(tower, launcher_elevation_m=launcher_elevation_m))
+    if h_e_m is not None:
+        snd.warnings.extend(snd.check(h_e_m))
     record = inspect_record(snd)
     if json_output:
         print_json(record)

@@ -39,6 +39,8 @@ def choose(candidates: Sequence[Candidate], time: str | None, source: str) -> tu
         want = time_digits(time)
         if len(want) < 8:
             raise SoundingError("time", time, "a date and hour, e.g. 2010-06-01T12")
+        if len(candidates) == 1 and candidates[0].time is None and not candidates[0].problem:
+            return 0, [f"the file states no time: it could not be confirmed to be the sounding of {time}"]
         hits = [i for i, c in enumerate(candidates) if c.time and time_digits(c.time).startswith(want)]
         if not hits:
             raise SoundingError("time", time, f"one of the times in {source}: {times}")

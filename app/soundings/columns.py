@@ -7,6 +7,7 @@ are above ground (the launcher) or above mean sea level.
 
 from __future__ import annotations
 
+import csv
 import re
 from dataclasses import dataclass
 
@@ -101,10 +102,6 @@ def _unit(kind: str, words: list[str]) -> str | None:
     return found[-1] if found else None
 
 
-def length_factor(unit: str) -> float:
-    return LENGTH_UNITS[unit]
-
-
 def speed_factor(unit: str) -> float | None:
     key = unit.strip().lower().replace(" ", "")
     key = {"m_s": "m/s", "ft_s": "ft/s", "km_h": "km/h"}.get(key, key)
@@ -121,8 +118,6 @@ def to_kelvin(value: float, unit: str) -> float:
 
 def split_row(line: str, delimiter: str | None) -> list[str]:
     """Cells of a CSV line (delimiter None: runs of white space)."""
-    import csv
-
     if delimiter is None:
         return line.split()
     return next(csv.reader([line], delimiter=delimiter), [])

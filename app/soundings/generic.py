@@ -78,8 +78,8 @@ def read_generic(src: SourceText) -> ParsedLevels:
                                "taken as height above the launcher (AGL); name it e.g. altitude_m_msl "
                                "if it is not")
     if meta.get("launcher_elevation_m"):
-        parsed.launcher_elevation_m = number(meta["launcher_elevation_m"], field="launcher_elevation_m",
-                                             line=0)
+        parsed.launcher_elevation_m = number(meta["launcher_elevation_m"], field="# launcher_elevation_m",
+                                             line=None, allowed="a height above sea level in m")
     h_unit = by_kind["height"].unit or ""
     h_factor = LENGTH_UNITS[h_unit]
     s_factor = SPEED_UNITS[by_kind["speed"].unit or ""]

@@ -81,14 +81,23 @@ def read_layer_table(source: str | Path | bytes, *, filename: str | None = None,
     else:
         assert bottom_m is not None
         order = np.argsort(bottom_m, kind="stable")
-    pick = (lambda a: None if a is None else a[order])  # noqa: E731
-    return LayerWinds(speed_m_s=speed_m_s[order], from_deg=from_deg[order], layer=pick(numbers),
-                      bottom_m=pick(bottom_m), top_m=pick(top_m), source=src.name)
+
+    def ordered(values: np.ndarray | None) -> np.ndarray | None:
+        return None if values is None else values[order]
+
+    return LayerWinds(speed_m_s=speed_m_s[order], from_deg=from_deg[order], layer=ordered(numbers),
+                      bottom_m=ordered(bottom_m), top_m=ordered(top_m), source=src.name)
 
 
 def _columns(columns: list[Column], line: int) -> dict[str, Column]:
-    col = {c.kind: c for c in columns if c.kind in ("layer", "bottom", "top", "speed", "direction", "units")}
+    col: dict[str, Column] = {}
     header = ", ".join(c.text for c in columns)
+    for c in columns:
+        if c.kind in ("layer", "bottom", "top", "speed", "direction", "units"):
+            if c.kind in col:
+                raise SoundingError("header", c.text, f"one {c.kind} column; '{col[c.kind].text}' is one "
+                                    "already", line=line)
+            col[c.kind] = c
     if "speed" not in col or "direction" not in col:
         raise SoundingError("header", header, "a layer table with speed and direction columns", line=line)
     if "layer" not in col and not ("bottom" in col and "top" in col):

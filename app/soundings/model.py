@@ -11,6 +11,7 @@ import numpy as np
 from app.core.atmosphere import AtmosphereTable, sounding_atmosphere
 from app.core.wind import WindProfile
 from app.errors import SoundingError
+from app.soundings.checks import region_warnings
 
 
 @dataclass(frozen=True)
@@ -64,20 +65,23 @@ class Sounding:
         heights = self.altitude_m[self.has_wind]
         return float(heights[-1]) if heights.size else math.nan
 
-    def wind_levels(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(altitude_m, speed_m_s, from_deg) of the levels the wind profile is made of.
+    def wind_level_index(self) -> np.ndarray:
+        """(m,) indices of the levels the wind profile is made of, upward.
 
         Only levels with wind; of the levels below the launcher only the highest is kept, so that
         the wind at the launcher is interpolated between the levels around it.
         Raises SoundingError when no level has wind.
         """
-        mask = self.has_wind
-        if not mask.any():
+        index = np.flatnonzero(self.has_wind)
+        if not index.size:
             raise SoundingError("sounding.wind", self.source, "a sounding with at least one wind level")
-        alt = self.altitude_m[mask]
-        below = np.flatnonzero(alt <= 0.0)
-        start = int(below[-1]) if below.size else 0
-        return alt[start:], self.speed_m_s[mask][start:], self.from_deg[mask][start:]
+        below = np.flatnonzero(self.altitude_m[index] <= 0.0)
+        return index[int(below[-1]):] if below.size else index
+
+    def wind_levels(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(altitude_m, speed_m_s, from_deg) of the levels the wind profile is made of."""
+        index = self.wind_level_index()
+        return self.altitude_m[index], self.speed_m_s[index], self.from_deg[index]
 
     def wind_profile(self) -> WindProfile:
         """The measured wind as a WindProfile (heights above the launcher; see wind_levels)."""
@@ -95,8 +99,6 @@ class Sounding:
     def check(self, h_e_m: float, layer_thickness_m: float | None = None,
               layer_bounds_m: np.ndarray | list[float] | None = None) -> list[str]:
         """Warnings about the wind-sensitive region below h_e_m (see checks.region_warnings)."""
-        from app.soundings.checks import region_warnings
-
         return region_warnings(self, h_e_m, layer_thickness_m, layer_bounds_m)
 
     def to_dict(self) -> dict[str, Any]:

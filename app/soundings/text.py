@@ -99,7 +99,7 @@ def is_missing_token(token: str) -> bool:
     return t in _MISSING_WORDS or set(t) == {"/"}
 
 
-def number(token: str, *, field: str, line: int, allowed: str = "a number") -> float:
+def number(token: str, *, field: str, line: int | None, allowed: str = "a number") -> float:
     """A field's value as float, NaN when missing (blank, slashes, -9999, -8888, -999, NaN).
 
     Raises SoundingError naming the field and line when the text is not a number.

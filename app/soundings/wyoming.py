@@ -47,7 +47,7 @@ def read_list(src: SourceText, time: str | None = None) -> ParsedLevels:
         raise SoundingError("format", src.name, "a Wyoming TEXT:LIST table with a PRES HGHT ... header line")
     titles = [_title_before(raw_lines, i) for i in headers]
     candidates = [Candidate(t[1], i + 1) for i, t in zip(headers, titles, strict=True)]
-    index, warnings = choose(candidates, time, src.name) if len(headers) > 1 else (0, [])
+    index, warnings = choose(candidates, time, src.name)
     start = headers[index]
     end = headers[index + 1] if index + 1 < len(headers) else len(lines)
     station, when = titles[index]

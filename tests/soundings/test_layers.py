@@ -35,6 +35,13 @@ def test_bounds_in_feet_and_knots(tmp_path: Path) -> None:
     assert winds.layer is None and winds.source == "bounds.csv"
 
 
+def test_from_to_bounds() -> None:
+    winds = table("from_m,to_m,wind_speed_m_s,wind_from_deg\n0,300,4,10\n300,900,6,20\n")
+    np.testing.assert_array_equal(winds.bottom_m, [0, 300])
+    np.testing.assert_array_equal(winds.top_m, [300, 900])
+    np.testing.assert_array_equal(winds.from_deg, [10, 20])
+
+
 def test_units_column_and_option() -> None:
     by_column = table("layer,speed,direction,units\n1,10,90,mph\n2,10,90,m/s\n")
     np.testing.assert_allclose(by_column.speed_m_s, [10 * MPH, 10.0])
@@ -64,6 +71,7 @@ def test_units_column_and_option() -> None:
     ("bottom_ft,top_m,speed_kt,direction\n0,1000,5,90\n", {}, "the same unit"),
     ("speed_kt,direction\n10,90\n", {}, "'layer' number column"),
     ("layer,speed_kt\n1,10\n", {}, "speed and direction"),
+    ("layer,speed_kt,speed_m_s,direction\n1,10,5,90\n", {}, "one speed column"),
     ("layer,speed_kt,direction\n", {}, "at least one layer"),
 ])
 def test_refused(text: str, kwargs: dict[str, str], message: str) -> None:

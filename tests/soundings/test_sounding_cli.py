@@ -33,7 +33,7 @@ def test_inspect_json(soundings_dir: Path, name: str, fmt: str, levels: int, win
     for key in ("station", "time", "top_m", "warnings", "profile"):
         assert key in data
     assert len(data["profile"]) == wind_levels
-    assert set(data["profile"][0]) == {"altitude_m", "speed_m_s", "from_deg"}
+    assert set(data["profile"][0]) == {"altitude_m", "speed_m_s", "from_deg", "source"}
     assert data["profile"][-1]["altitude_m"] == data["top_m"]
 
 
@@ -44,7 +44,20 @@ def test_inspect_options(soundings_dir: Path) -> None:
     data = json.loads(result.output)
     assert data["time"] == "2010-06-01T00:00Z" and data["launcher_elevation_m"] == 5.0
     # line 2, the surface at 12 m: 7 m above a launcher at 5 m
-    assert data["profile"][0] == {"altitude_m": 7.0, "speed_m_s": pytest.approx(5.1), "from_deg": 20.0}
+    assert data["profile"][0] == {"altitude_m": 7.0, "speed_m_s": pytest.approx(5.1), "from_deg": 20.0,
+                                  "source": IGRA}
+
+
+def test_inspect_with_tower(tmp_path: Path, soundings_dir: Path) -> None:
+    tower = tmp_path / "tower.csv"
+    tower.write_text("height_m_agl,speed_m_s,direction_deg\n10,3,300\n100,7,320\n")
+    result = runner.invoke(cli, ["sounding", "inspect", str(soundings_dir / OUN), "--tower", str(tower),
+                                 "--launcher-elevation", "345", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["format"] == "wyoming_list+tower" and data["wind_levels"] == 73 - 2 + 2
+    assert [p["source"] for p in data["profile"][:3]] == ["tower.csv", "tower.csv", OUN]
+    assert [p["altitude_m"] for p in data["profile"][:3]] == [10.0, 100.0, 265.0]
 
 
 def test_inspect_text(soundings_dir: Path) -> None:

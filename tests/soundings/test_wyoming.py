@@ -125,3 +125,14 @@ def test_list_without_wind_columns(tmp_path: Path, example_lines: Callable[[str]
     path.write_text("".join(lines))
     with pytest.raises(SoundingError, match="DRCT"):
         read_sounding(path)
+
+
+def test_time_of_a_single_table(tmp_path: Path, soundings_dir: Path) -> None:
+    bare = read_sounding(soundings_dir / OUN, time="2013-01-20T12")
+    assert any("states no time" in w for w in bare.warnings)
+    page = tmp_path / "oun.html"
+    page.write_text(html_page((soundings_dir / OUN).read_text(),
+                              "72357 OUN Norman Observations at 12Z 20 Jan 2013", 357.0))
+    assert read_sounding(page, time="2013-01-20T12").time == "2013-01-20T12:00Z"
+    with pytest.raises(SoundingError, match="one of the times"):
+        read_sounding(page, time="2013-01-21T00")
