@@ -19,6 +19,7 @@ Public API (stable: the jobs, the API and the CLI call these):
   DesignShape.from_vehicle(vehicle, h_e_m) ; weigh_layers(layer_winds, layers, shape,
       sensitivity=None) / weigh_profile(profile, layers, shape) -> WeightedWind
       (.speed_m_s, .from_deg, .layers [LayerContribution], .flags, .to_dict(unit))
+  layer_profile(layer_winds, layers=None) -> WindProfile (stepped: layer winds flown directly)
   read_runs_csv(path) -> Runs ; build_paper_table(vehicle=None, *, runs=None, nominal=None,
       t_e_s=None, direction_step_deg=5, refine_tol_deg=0.1, atmosphere=None, progress=None,
       should_cancel=None) -> CompensationTable

@@ -84,3 +84,29 @@ def test_compare_shows_where_the_notes_assumptions_fail(test_vehicle: Vehicle, e
     weak = np.abs(cmp.delta_azimuth_deg[0]).max()
     strong = np.abs(cmp.delta_azimuth_deg[-1]).max()
     assert strong > weak
+
+
+def test_linear_interpolation_between_neighbours_errs_less_than_0_1_deg(test_vehicle: Vehicle,
+                                                                        exact_table) -> None:
+    """Solve the middle of every interval of the refined grid and compare with the table."""
+    from app.method.newton import solve_settings
+
+    lam = exact_table.nominal.azimuth_deg
+    cut = exact_table.design_shape.cut_altitude_m
+    speeds, rels = [], []
+    for v, row in zip(exact_table.speeds_m_s, exact_table.rows, strict=True):
+        x = row.relative_direction_deg[row.relative_direction_deg <= 180]
+        wide = np.diff(x) > 0.3 + 1e-9  # the refinement's smallest interval
+        speeds += [float(v)] * int(wide.sum())
+        rels += list(0.5 * (x[:-1] + x[1:])[wide])
+    speeds_a, rels_a = np.array(speeds), np.array(rels)
+    el, _, off, *_ = exact_table.lookup_many(speeds_a, lam - rels_a, lam)
+    winds = [test_vehicle.design_wind(v, lam - r, cut) for v, r in zip(speeds, rels, strict=True)]
+    nom = exact_table.nominal
+    solved = solve_settings(test_vehicle, winds, target_gamma_p_deg=nom.gamma_p_te_deg,
+                            target_azimuth_deg=lam, t_e_s=nom.t_e_s, elevation0_deg=el,
+                            azimuth0_deg=lam + off)
+    assert solved.converged.all()
+    err_el = np.abs(solved.elevation_deg - el)
+    err_az = np.abs(((solved.azimuth_deg - lam - off) + 180) % 360 - 180)
+    assert err_el.max() < 0.1 and err_az.max() < 0.1, (err_el.max(), err_az.max())
