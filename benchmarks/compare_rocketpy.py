@@ -112,7 +112,8 @@ def fly_windcomp(vehicle: Vehicle, wind: WindProfile, elevation_deg: float | np.
 
 # -- RocketPy ---------------------------------------------------------------------------------
 def rocketpy_setup(fix_lever_arm: bool = True, fix_nozzle_gyration: bool = True,
-                   exact_sound_speed: bool = False) -> tuple[Callable[[], Any], Any, Any]:
+                   exact_sound_speed: bool = False,
+                   calm: bool = False) -> tuple[Callable[..., Any], Any, Any]:
     """(fly, rocket, environment): fly() runs one RocketPy Flight of the Calisto to apogee.
 
     Flat, non-rotating Earth and constant gravity as in windcomp: the Earth's rotation vector is
@@ -122,7 +123,7 @@ def rocketpy_setup(fix_lever_arm: bool = True, fix_nozzle_gyration: bool = True,
     nozzle relative to the centre of dry mass; issue #1186, PR #1196); fix_nozzle_gyration restores
     the nozzle gyration tensor's parallel-axis term, a quarter of its value in 1.13 (PR #1188).
     exact_sound_speed replaces RocketPy's speed of sound, linear between the standard atmosphere's
-    layer bases, by sqrt(gamma R T) on a 10 m grid (a diagnostic).
+    layer bases, by sqrt(gamma R T) on a 10 m grid, and calm drops the wind (diagnostics).
     """
     from rocketpy import Environment, Flight, Function, Rocket, SolidMotor
     from rocketpy.mathutils.vector_matrix import Matrix
@@ -130,6 +131,8 @@ def rocketpy_setup(fix_lever_arm: bool = True, fix_nozzle_gyration: bool = True,
     data = calisto.DATA_DIR
     env = Environment(gravity=9.80665, latitude=0.0, longitude=0.0, elevation=0.0)
     height, _, _, north_east = calisto.wind_nodes()
+    if calm:
+        north_east = np.zeros_like(north_east)
     env.set_atmospheric_model(type="custom_atmosphere",  # ISA pressure and temperature
                               wind_u=np.column_stack([height, north_east[:, 1]]).tolist(),
                               wind_v=np.column_stack([height, north_east[:, 0]]).tolist())
@@ -294,6 +297,59 @@ def diagnose(ours: Trajectory, wind: WindProfile, fixed: Trajectory) -> None:
               f"{_max_angle_diff_deg(run, ours):12.3f}{_max_angle_diff_deg(run, fixed):18.3f}")
 
 
+def _pitch_acceleration(flight: Any, t: float, u: list[float]) -> float:
+    return float(flight.u_dot_generalized(t, u)[11])
+
+
+def probe_rotational_equation(
+        times_s: tuple[float, ...] = (0.5, 1.0, 2.0, 3.0, 5.0)) -> list[dict[str, float]]:
+    """RocketPy's rotational equation probed directly, stock and corrected, one row per time.
+
+    pitch_*: pitch acceleration (rad/s^2) at 2 deg incidence, 150 m/s, 500 m, calm air, vertical,
+    with the moments expected about the true cg and about the cg mirrored across the centre of dry
+    mass; rate_*: the coefficient (N m s) of the terms linear in the pitch rate, probed at 79 km
+    where the air is too thin to matter, beside calisto.jet_damping's value.
+    """
+    curve_t, curve_f = calisto.read_thrust_curve(calisto.DATA_DIR / calisto.THRUST_FILE)
+    stock_fly, rocket, env = rocketpy_setup(fix_lever_arm=False, fix_nozzle_gyration=False, calm=True)
+    fixed_fly, _, _ = rocketpy_setup(calm=True)
+    stock, fixed = stock_fly(max_time=0.1), fixed_fly(max_time=0.1)  # flights only to host u_dot
+    speed, alpha, omega = 150.0, np.radians(2.0), 0.05
+    rows = []
+    for t in times_s:
+        u = [0, 0, 500, speed * np.sin(alpha), 0, speed * np.cos(alpha), 1, 0, 0, 0, 0, 0, 0]
+        mach = speed / env.speed_of_sound(500)
+        normal = 0.5 * env.density(500) * speed**2 * calisto.REFERENCE_AREA_M2 * (
+            rocket.total_lift_coeff_der(mach) * alpha)
+        cg, cdm, cp = rocket.center_of_mass(t), rocket.center_of_dry_mass_position, rocket.cp_position(mach)
+        inertia = rocket.I_11(t) - rocket.total_mass(t) * (cg - cdm) ** 2
+        spin = [0, 0, 79_000, 0, 0, 1.0, 1, 0, 0, 0, 0, omega, 0]
+        rest = [*spin[:11], 0.0, 0.0]
+        rate_stock, rate_fixed = (
+            -(_pitch_acceleration(f, t, spin) - _pitch_acceleration(f, t, rest)) * inertia / omega
+            for f in (stock, fixed))
+        props = calisto.mass_properties(curve_t, curve_f, np.array([t - 0.01, t, t + 0.01]))
+        rows.append({"time_s": t, "pitch_stock": _pitch_acceleration(stock, t, u),
+                     "pitch_fixed": _pitch_acceleration(fixed, t, u),
+                     "pitch_about_cg": normal * (cg - cp) / inertia,
+                     "pitch_about_mirrored_cg": normal * (2 * cdm - cg - cp) / inertia,
+                     "rate_stock": rate_stock, "rate_fixed": rate_fixed,
+                     "rate_calisto": float(calisto.jet_damping(props)[1])})
+    return rows
+
+
+def print_equation_checks() -> None:
+    print("\nRocketPy's rotational equation probed (pitch acceleration rad/s^2 at 2 deg incidence, "
+          "150 m/s, 500 m, calm, vertical; rate coefficient N m s at 79 km, where the air is too thin "
+          "to matter):")
+    print(f"  {'t s':>5}{'stock':>9}{'fixed':>9}{'about cg':>10}{'mirrored cg':>13}"
+          f"{'rate c stock':>14}{'fixed':>8}{'calisto.jet_damping':>21}")
+    for r in probe_rotational_equation():
+        print(f"  {r['time_s']:5.1f}{r['pitch_stock']:9.3f}{r['pitch_fixed']:9.3f}"
+              f"{r['pitch_about_cg']:10.3f}{r['pitch_about_mirrored_cg']:13.3f}"
+              f"{r['rate_stock']:14.3f}{r['rate_fixed']:8.3f}{r['rate_calisto']:21.3f}")
+
+
 def _max_angle_diff_deg(a: Trajectory, b: Trajectory) -> float:
     ours, theirs = a.angles_deg(calisto.HEADING_DEG), b.angles_deg(calisto.HEADING_DEG)
     return max(float(np.max(np.abs(angles.wrap_deg(ours[k] - theirs[k])))) for k in ours)
@@ -347,8 +403,6 @@ def main(argv: list[str] | None = None) -> int:
     fixed = rocketpy_trajectory(fixed_flight)
     verdict = print_comparison(ours, [("RocketPy", rocketpy_trajectory(stock_flight)),
                                       ("RocketPy+fixes", fixed)])
-    if args.diagnose:
-        diagnose(ours, wind, fixed)
 
     rp_wall = _median_wall_s(fly_stock, args.repeats)
     single_wall = _median_wall_s(lambda: fly_windcomp(vehicle, wind, calisto.INCLINATION_DEG),
@@ -370,6 +424,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  target: windcomp at least {SPEED_TARGET:g} x faster per trajectory: "
           f"{'met' if fast_enough else 'NOT met'} (single), "
           f"{'met' if rp_wall / per_batch >= SPEED_TARGET else 'NOT met'} (batch)")
+    if args.diagnose:  # after the timings, so that its many flights do not disturb them
+        diagnose(ours, wind, fixed)
+        print_equation_checks()
     return 0 if verdict["RocketPy+fixes"] and fast_enough else 1
 
 

@@ -63,3 +63,9 @@ def test_agrees_with_corrected_rocketpy(rocketpy_fixed) -> None:
     for key, values in ours.angles_deg(calisto.HEADING_DEG).items():
         diff = cr.angles.wrap_deg(values - theirs.angles_deg(calisto.HEADING_DEG)[key])
         assert np.max(np.abs(diff)) <= cr.ANGLE_TOLERANCE_DEG, key
+
+
+def test_corrected_rocketpy_rotates_about_the_cg_with_calistos_jet_damping(rocketpy_fixed) -> None:
+    for row in cr.probe_rotational_equation((0.5, 1.5, 5.0)):
+        assert row["pitch_fixed"] == pytest.approx(row["pitch_about_cg"], rel=1e-3)
+        assert row["rate_fixed"] == pytest.approx(row["rate_calisto"], rel=1e-2, abs=1e-6)
