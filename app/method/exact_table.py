@@ -117,16 +117,23 @@ def build_exact_table(vehicle: Vehicle, *, speeds_m_s: np.ndarray | None = None,
               for i in range(speeds.size)]
     if refine_tol_deg is not None:
         refine_report = report.stage(0.7, 0.98)
+        # Newton inside a round only polls for cancellation; the rounds carry the progress
+        cancel_only = Reporter(None, should_cancel)
+        max_rounds = 6
 
         def evaluate(row: np.ndarray, rel_deg: np.ndarray, g: np.ndarray) -> dict[str, np.ndarray]:
             nonlocal flown
             out = _solve_points(analysis, speeds[row], rel_deg, g, tol_deg=tol_deg,
                                 max_iterations=max_iterations, atmosphere=atmosphere,
-                                report=refine_report)
+                                report=cancel_only)
             flown += float(out.pop("_trajectories").sum())
             return out
 
-        notes += refine_rows(halves, evaluate, tol_deg=refine_tol_deg, screen=True)
+        def on_round(round_no: int, count: int) -> None:
+            refine_report(round_no / max_rounds, f"refining directions: {count} midpoints")
+
+        notes += refine_rows(halves, evaluate, tol_deg=refine_tol_deg, screen=True,
+                             max_rounds=max_rounds, on_round=on_round)
     rows = [mirrored_row(TableRow(h.rel_deg, h.values[:, 0], h.values[:, 1], h.status,
                                   h.extras["residual_gamma_p_deg"], h.extras["residual_azimuth_deg"],
                                   h.extras["iterations"].astype(int))) for h in halves]

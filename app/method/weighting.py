@@ -8,7 +8,7 @@ is the same as taking s at the layer's middle). The weighted wind is the weighte
 E = sum w_k u_k sin(theta_k), N = sum w_k u_k cos(theta_k), from atan2(E, N).
 
 A measured profile is reduced to layers by the mean of its wind VECTOR over each layer (exact for
-the piecewise-linear profiles of app.core.wind, sharp edges included).
+the piecewise-linear profiles of app.core.wind, sharp edges included: band_means).
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from app.core.wind import (
     WindProfile,
     components_from,
     design_shape_at,
+    design_shape_nodes,
     speed_direction,
 )
 from app.errors import InputError, WindError
@@ -53,11 +54,11 @@ class DesignShape:
 
     def mean_over(self, bottom_m: np.ndarray, top_m: np.ndarray) -> np.ndarray:
         """(n,) mean of s(h) over each band [bottom, top] (exact: s is piecewise linear)."""
-        return np.array([_band_mean(lambda h: self.at(h), self._nodes(), b, t)
-                         for b, t in zip(np.atleast_1d(bottom_m), np.atleast_1d(top_m), strict=True)])
-
-    def _nodes(self) -> np.ndarray:
-        return np.append(self.altitude_m, self.cut_altitude_m)
+        alt, factor = design_shape_nodes(self.altitude_m, self.factor, self.cut_altitude_m)
+        top = max(TOP_OF_MODEL_M, self.cut_altitude_m)
+        return band_means(np.concatenate([alt, [self.cut_altitude_m, top]]),
+                          np.concatenate([factor, [0.0, 0.0]]), np.atleast_1d(bottom_m),
+                          np.atleast_1d(top_m))
 
     def to_dict(self) -> dict[str, Any]:
         return {"altitude_m": self.altitude_m.tolist(), "factor": self.factor.tolist(),
@@ -69,18 +70,41 @@ class DesignShape:
                    float(data["cut_altitude_m"]))
 
 
-def _band_mean(func: Any, nodes: np.ndarray, bottom: float, top: float) -> float:
-    """Mean of a piecewise-linear function over [bottom, top] whose kinks and jumps lie at nodes.
+def band_means(altitude_m: np.ndarray, values: np.ndarray, bottom_m: np.ndarray,
+               top_m: np.ndarray) -> np.ndarray:
+    """Means over bands [bottom, top] (n,) of a piecewise-linear table (k,) or (k, c).
 
-    Between consecutive break points the function is linear, so its mean there is its value at
-    the segment's middle; a jump at a node falls between two segments and is integrated exactly.
+    The table may repeat a height (a sharp edge); it holds its first value below its first
+    height and its last above its last, like the flight's wind lookup. Exact: the integral of each
+    linear piece is a trapezoid, so F(h) = integral from the first height is exact everywhere.
     """
-    if not top > bottom:
-        return float(func(np.array([bottom]))[0])
-    inner = nodes[(nodes > bottom) & (nodes < top)]
-    points = np.unique(np.concatenate([[bottom], inner, [top]]))
-    mids = 0.5 * (points[:-1] + points[1:])
-    return float(np.sum(np.diff(points) * func(mids)) / (top - bottom))
+    alt = np.asarray(altitude_m, float)
+    v = np.asarray(values, float)
+    v2 = v.reshape(alt.size, -1)
+    b = np.asarray(bottom_m, float)
+    t = np.asarray(top_m, float)
+    if alt.size == 1:
+        out = np.broadcast_to(v2[0], (b.size, v2.shape[1]))
+        return out.reshape((b.size, *v.shape[1:]))
+    width = np.diff(alt)
+    cumulative = np.concatenate([np.zeros((1, v2.shape[1])),
+                                 np.cumsum(width[:, None] * 0.5 * (v2[:-1] + v2[1:]), axis=0)])
+
+    def integral(h: np.ndarray) -> np.ndarray:
+        i = np.clip(np.searchsorted(alt, h, side="right") - 1, 0, alt.size - 2)
+        w = width[i]
+        frac = np.where(w > 0, (np.clip(h, alt[0], alt[-1]) - alt[i]) / np.where(w > 0, w, 1.0), 0.0)
+        f_h = v2[i] + frac[:, None] * (v2[i + 1] - v2[i])
+        dh = (np.clip(h, alt[0], alt[-1]) - alt[i])[:, None]
+        inside = cumulative[i] + dh * 0.5 * (v2[i] + f_h)
+        below = (np.minimum(h, alt[0]) - alt[0])[:, None] * v2[0]
+        above = (np.maximum(h, alt[-1]) - alt[-1])[:, None] * v2[-1]
+        return inside + below + above
+
+    span = (t - b)[:, None]
+    point = v2[np.clip(np.searchsorted(alt, b, side="right") - 1, 0, alt.size - 1)]
+    means = np.where(span > 0, (integral(t) - integral(b)) / np.where(span > 0, span, 1.0), point)
+    return means.reshape((b.size, *v.shape[1:]))
 
 
 @dataclass(frozen=True)
@@ -194,11 +218,9 @@ def weigh_profile(profile: WindProfile, layers: Layers, shape: DesignShape) -> W
     if profile.top_m < top and profile.top_m < TOP_OF_MODEL_M:
         flags.append(f"the wind profile ends at {profile.top_m:.0f} m, below the top layer's "
                      f"{top:.0f} m: its top wind was held above")
-    north = np.empty(len(layers))
-    east = np.empty(len(layers))
-    for k, (b, t) in enumerate(zip(layers.bottom_m, layers.top_m, strict=True)):
-        north[k] = _band_mean(lambda h: profile.components_at(h)[0], profile.altitude_m, b, t)
-        east[k] = _band_mean(lambda h: profile.components_at(h)[1], profile.altitude_m, b, t)
+    means = band_means(profile.altitude_m, np.column_stack([profile.north_m_s, profile.east_m_s]),
+                       layers.bottom_m, layers.top_m)
+    north, east = means[:, 0], means[:, 1]
     speed, direction = speed_direction(north, east)
     return _combine(layers, speed, direction, shape, flags)
 

@@ -110,3 +110,23 @@ def test_linear_interpolation_between_neighbours_errs_less_than_0_1_deg(test_veh
     err_el = np.abs(solved.elevation_deg - el)
     err_az = np.abs(((solved.azimuth_deg - lam - off) + 180) % 360 - 180)
     assert err_el.max() < 0.1 and err_az.max() < 0.1, (err_el.max(), err_az.max())
+
+
+def test_progress_rises_and_cancel_stops_the_build(test_vehicle: Vehicle) -> None:
+    from app.method import CancelledError
+
+    seen: list[tuple[float, str]] = []
+    build_exact_table(test_vehicle, speeds_m_s=np.array([12.0]), progress=lambda f, m:
+                      seen.append((f, m)))
+    fractions = [f for f, _ in seen]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    assert any("Newton" in m for _, m in seen)
+
+    def cancel_in_newton() -> bool:
+        return any("Newton" in m for _, m in seen[-1:])
+
+    seen.clear()
+    with pytest.raises(CancelledError):
+        build_exact_table(test_vehicle, speeds_m_s=np.array([12.0]),
+                          progress=lambda f, m: seen.append((f, m)), should_cancel=cancel_in_newton)
+    assert not any(m == "exact table done" for _, m in seen)

@@ -104,3 +104,20 @@ def test_layer_profile_flies_each_layers_wind(test_analysis) -> None:
     mid = 0.5 * (layers.bottom_m + layers.top_m)
     speed, direction = profile.at(mid)
     assert np.allclose(speed, np.arange(1.0, N + 1)) and np.allclose(direction, 180.0)
+
+
+def test_band_means_agree_with_fine_sampling_across_edges_and_ends() -> None:
+    from app.method.weighting import band_means
+
+    profile = WindProfile(np.array([10.0, 50.0, 50.0, 80.0, 120.0]),
+                          np.array([1.0, 3.0, -2.0, 4.0, 0.5]), np.array([0.0, 1.0, 1.0, 2.0, 6.0]))
+    bands = [(0.0, 30.0), (20.0, 60.0), (50.0, 50.0), (45.0, 200.0), (130.0, 150.0)]
+    means = band_means(profile.altitude_m, np.column_stack([profile.north_m_s, profile.east_m_s]),
+                       np.array([b for b, _ in bands]), np.array([t for _, t in bands]))
+    for (b, t), m in zip(bands, means, strict=True):
+        if t == b:
+            assert np.allclose(m, profile.components_at(b))
+            continue
+        h = np.linspace(b, t, 20_001)
+        n, e = profile.components_at(0.5 * (h[:-1] + h[1:]))
+        assert np.allclose(m, [n.mean(), e.mean()], atol=2e-3), (b, t)
