@@ -132,3 +132,85 @@ class SoundingSummary(_Out):
 
 class SoundingPublic(SoundingSummary):
     profile: dict[str, Any] = Field(description="the parsed levels (SI; see Sounding.to_dict)")
+
+
+# -- tables ------------------------------------------------------------------------------------
+class TableCreate(BaseModel):
+    """What to build. Identical requests (same vehicle version and settings) reuse the running job
+    or the stored table."""
+
+    model_config = ConfigDict(extra="forbid")
+    vehicle: str = Field(description="vehicle name")
+    version: int | None = Field(None, ge=1, description="vehicle version (default: the newest)")
+    mode: Literal["paper", "exact"] = Field(description="paper: the note's procedure (7a); exact: "
+                                                        "Newton on the full simulation (7b)")
+    direction_step_deg: float = Field(5.0, gt=0, le=5, description="wind direction grid step")
+    refine_tol_deg: float = Field(0.1, gt=0, le=1, description="refine the direction grid until "
+                                                                "interpolation errs less than this")
+    t_e_s: float | None = Field(None, gt=0, description="end of wind sensitivity (default: the "
+                                                        "vehicle's rule)")
+    speeds_m_s: list[float] | None = Field(None, min_length=1, max_length=20,
+                                           description="exact mode: design surface speeds (default: "
+                                                       "the vehicle's design profile speeds)")
+    tol_deg: float = Field(0.01, gt=0, le=1, description="exact mode: Newton tolerance")
+    runs_csv: str | None = Field(None, max_length=1_000_000,
+                                 description="paper mode: runs shaped like the note's Table I (CSV "
+                                             "text) instead of our own simulations")
+
+
+class TableSummary(BaseModel):
+    id: int
+    vehicle: str
+    vehicle_version: int
+    latest_vehicle_version: int
+    stale: bool = Field(description="the vehicle has a newer version than the one the table was built for")
+    mode: str
+    params: dict[str, Any]
+    job_id: str | None
+    created_at: datetime
+    created_by: str
+
+
+class TablePublic(TableSummary):
+    data: dict[str, Any] = Field(description="the table (format windcomp-compensation-table/1)")
+
+
+# -- compensations -----------------------------------------------------------------------------
+class LayerWindIn(BaseModel):
+    """One layer's wind: its number (1 = lowest, the table's layers) or its bounds, and the wind.
+    Give the speed in exactly one unit."""
+
+    model_config = ConfigDict(extra="forbid")
+    layer: int | None = Field(None, ge=1, le=200)
+    bottom_m: float | None = Field(None, ge=0)
+    top_m: float | None = Field(None, gt=0)
+    speed_m_s: float | None = Field(None, ge=0)
+    speed_ft_s: float | None = Field(None, ge=0)
+    speed_kt: float | None = Field(None, ge=0)
+    from_deg: float = Field(ge=0, le=360, description="direction the wind blows FROM")
+
+
+class CompensationCreate(BaseModel):
+    """A weighted wind and launcher setting from a table, for layer winds or a stored sounding."""
+
+    model_config = ConfigDict(extra="forbid")
+    table_id: int
+    layers: list[LayerWindIn] | None = Field(None, min_length=1, max_length=200)
+    sounding_id: int | None = None
+    direct: bool = Field(False, description="also solve directly against the measured wind (takes "
+                                            "a fraction of a second to seconds)")
+    firing_azimuth_deg: float | None = Field(None, ge=0, lt=360,
+                                             description="default: the table's azimuth")
+    note: str | None = Field(None, max_length=500, description="free text for the launch log")
+
+
+class CompensationPublic(BaseModel):
+    id: int
+    created_at: datetime
+    created_by: str
+    table_id: int | None
+    sounding_id: int | None
+    direct: bool
+    inputs: dict[str, Any]
+    outputs: dict[str, Any] = Field(description="weighted_wind, setting, direct (or null), flags, "
+                                                "stale_table, vehicle")

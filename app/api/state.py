@@ -23,4 +23,17 @@ class AppState:
     database_url: str
     #: parsed tables by id; a stored table never changes, so this cache needs no invalidation
     table_cache: dict[int, Any] = field(default_factory=dict)
-    table_cache_lock: threading.Lock = field(default_factory=threading.Lock)
+    #: parsed soundings by id (stored soundings never change either)
+    sounding_cache: dict[int, Any] = field(default_factory=dict)
+    cache_lock: threading.Lock = field(default_factory=threading.Lock)
+
+    def cached(self, cache: dict[int, Any], key: int, load: Any, limit: int = 256) -> Any:
+        """cache[key], made by load() on a miss; the cache is emptied when it reaches `limit`."""
+        value = cache.get(key)
+        if value is None:
+            value = load()
+            with self.cache_lock:
+                if len(cache) >= limit:
+                    cache.clear()
+                cache[key] = value
+        return value

@@ -12,6 +12,7 @@ methods). The function and its arguments must be picklable: a top-level function
 from __future__ import annotations
 
 import multiprocessing
+import signal
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -66,7 +67,8 @@ class ProcessExecutor:
         self._pool = self._new_pool()
 
     def _new_pool(self) -> ProcessPoolExecutor:
-        return ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"))
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_ignore_stop_signals)
 
     def submit(self, fn: Callable[..., Any], /, *args: Any) -> JobFuture:
         try:
@@ -85,7 +87,14 @@ class ProcessExecutor:
         processes = list((getattr(self._pool, "_processes", None) or {}).values())
         self._pool.shutdown(wait=False, cancel_futures=True)
         for process in processes:
-            process.terminate()
+            process.kill()  # SIGKILL: the workers ignore SIGINT and SIGTERM (see _ignore_stop_signals)
+
+
+def _ignore_stop_signals() -> None:
+    """Pool workers leave stopping to the service: Ctrl+C or `docker stop` signal the whole process
+    group, and a worker that died first would look like a crashed job instead of an interrupted one."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
 class DaskExecutor:

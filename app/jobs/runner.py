@@ -36,6 +36,7 @@ class JobRunner:
         self.max_attempts = max_attempts
         self._futures: dict[str, JobFuture] = {}
         self._lock = threading.Lock()
+        self._stopping = False
 
     def request(self, kind: str, params: dict[str, Any], created_by: str) -> tuple[JobRecord, bool]:
         """A job for this request: the queued or running identical one (reused=True) or a new one."""
@@ -59,8 +60,8 @@ class JobRunner:
         with self._lock:
             if self._futures.get(job_id) is future:
                 del self._futures[job_id]
-        if future.cancelled():
-            return  # cancelled by a user (the row says so) or by shutdown (recovered at next start)
+        if future.cancelled() or self._stopping:
+            return  # cancelled by a user (the row says so), or ended by shutdown (recovered at next start)
         try:
             future.result()
         except BaseException as exc:  # the worker itself died (killed process, lost Dask worker)
@@ -123,4 +124,6 @@ class JobRunner:
         return actions
 
     def shutdown(self) -> None:
+        """Stop the executor; jobs still running stay so in the database for the next start."""
+        self._stopping = True
         self.executor.shutdown()

@@ -49,6 +49,7 @@ class JobContext:
     job_id: str
     attempt: int
     created_by: str
+    request_key: str = ""
     _last_report: float = field(default=0.0, init=False)
     _last_poll: float = field(default=0.0, init=False)
     _wanted: bool = field(default=True, init=False)
@@ -86,8 +87,8 @@ def run_job(database_url: str, job_id: str, attempt: int) -> str:
         if not jobs.start(session, job_id, attempt):
             return "skipped"  # cancelled while queued, or superseded by a newer attempt
         job = jobs.get(session, job_id)
-        kind, params, created_by = job.kind, dict(job.params), job.created_by
-    context = JobContext(sessions, job_id, attempt, created_by)
+        kind, params, created_by, key = job.kind, dict(job.params), job.created_by, job.request_key
+    context = JobContext(sessions, job_id, attempt, created_by, key)
     status, message = "failed", ""
     result: dict[str, Any] | None = None
     error: dict[str, Any] | None = None

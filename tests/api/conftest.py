@@ -86,3 +86,14 @@ def api(make_api: Callable[..., Api]) -> Api:
 def test_vehicle_body() -> dict[str, Any]:
     """The test vehicle as a JSON body for POST /api/vehicles."""
     return yaml.safe_load((REPO_ROOT / "tests" / "data" / "test_rocket.yaml").read_text())
+
+
+@pytest.fixture
+def table_api(api: Api, test_vehicle_body: dict[str, Any]) -> tuple[Api, int]:
+    """A service holding the test vehicle and a paper-mode table built for it (inline job)."""
+    assert api.post("/api/vehicles", role="engineer", json=test_vehicle_body).status_code == 201
+    r = api.post("/api/tables", role="engineer", json={"vehicle": "testrocket", "mode": "paper"})
+    assert r.status_code == 202, r.text
+    job = api.get(f"/api/jobs/{r.json()['job_id']}").json()
+    assert job["status"] == "succeeded", job
+    return api, job["result"]["table_id"]

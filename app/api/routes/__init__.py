@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
-from app.api.routes import health, jobs, tokens, vehicles
+from app.api.routes import compensations, health, jobs, soundings, tables, tokens, vehicles
 
-ROUTERS = [health.router, tokens.router, vehicles.router, jobs.router]
+ROUTERS = [health.router, tokens.router, vehicles.router, soundings.router, tables.router, jobs.router,
+           compensations.router]

@@ -82,3 +82,9 @@ def add_version(session: Session, vehicle: Vehicle, *, source: str, created_by: 
         raise ConflictError(f"vehicle {vehicle.name!r} was changed by someone else at the same time; "
                        "try again") from None
     return row, True
+
+
+def newest_version_number(session: Session, name: str) -> int:
+    """The newest version number of a vehicle (0 when it has none)."""
+    stmt = select(func.max(VehicleVersion.version)).where(VehicleVersion.name == name)
+    return int(session.scalar(stmt) or 0)

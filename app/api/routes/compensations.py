@@ -1,0 +1,163 @@
+"""Compensations: a weighted wind and a launcher setting from a stored table, for layer winds or a
+stored sounding, optionally with a direct solve; every answer is written to the launch log."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated, Any
+
+import numpy as np
+from fastapi import APIRouter, Query, status
+from sqlalchemy.orm import Session
+
+from app.api.deps import OperatorDep, Principal, SessionDep, StateDep, ViewerDep
+from app.api.routes.soundings import read_stored
+from app.api.schemas import CompensationCreate, CompensationPublic, LayerWindIn
+from app.api.state import AppState
+from app.core.units import speed_to_m_s
+from app.core.wind import LayerWinds, WindProfile
+from app.db.models import CompensationRecord
+from app.db.repositories import compensations, jobs, soundings, tables, vehicles
+from app.errors import InputError
+from app.jobs.tasks import profile_to_dict
+from app.method import CompensationTable, weigh_layers, weigh_profile
+from app.method.weighting import layer_profile
+
+router = APIRouter(prefix="/api/compensations", tags=["compensations"])
+
+_SPEED_KEYS = (("speed_m_s", "m/s"), ("speed_ft_s", "ft/s"), ("speed_kt", "kt"))
+
+
+@dataclass(frozen=True)
+class StoredTable:
+    table: CompensationTable
+    vehicle_version_id: int
+    vehicle: str
+    version: int
+
+
+def stored_table(state: AppState, session: Session, table_id: int) -> StoredTable:
+    def load() -> StoredTable:
+        row, version, _newest = tables.get(session, table_id)
+        return StoredTable(CompensationTable.from_dict(row.data), version.id, version.name, version.version)
+
+    return state.cached(state.table_cache, table_id, load)
+
+
+def layer_winds(layers: list[LayerWindIn]) -> LayerWinds:
+    """The typed layers as LayerWinds (m/s): all by number, or all by bounds."""
+    speeds = []
+    for k, layer in enumerate(layers):
+        given = [(key, unit) for key, unit in _SPEED_KEYS if getattr(layer, key) is not None]
+        if len(given) != 1:
+            raise InputError(f"layers[{k}].speed", [key for key, _ in given] or None,
+                             "exactly one of speed_m_s, speed_ft_s, speed_kt")
+        key, unit = given[0]
+        speeds.append(speed_to_m_s(getattr(layer, key), unit))
+    direction = np.array([layer.from_deg for layer in layers], float)
+    if all(layer.layer is not None for layer in layers):
+        return LayerWinds(np.array(speeds), direction, layer=np.array([layer.layer for layer in layers]),
+                          source="typed layers")
+    if all(layer.bottom_m is not None and layer.top_m is not None for layer in layers):
+        return LayerWinds(np.array(speeds), direction, bottom_m=np.array([x.bottom_m for x in layers]),
+                          top_m=np.array([x.top_m for x in layers]), source="typed layers")
+    k = next(i for i, x in enumerate(layers) if x.layer is None)
+    raise InputError(f"layers[{k}]", layers[k].model_dump(exclude_none=True),
+                     "every layer with its number (layer), or every layer with bottom_m and top_m")
+
+
+def _direct(state: AppState, principal: Principal, stored: StoredTable, profile: WindProfile,
+            nominal: Any, start: tuple[float, float]) -> dict[str, Any]:
+    """Run (or reuse) a direct-solve job and wait for it up to the configured time."""
+    params = {"vehicle_version_id": stored.vehicle_version_id, "nominal": nominal.to_dict(),
+              "wind": profile_to_dict(profile), "start_elevation_deg": start[0],
+              "start_azimuth_deg": start[1]}
+    job, _reused = state.runner.request("direct", params, principal.name)
+    state.runner.wait(job.id, state.settings.direct_wait_s)
+    with state.sessions() as session:
+        job = jobs.get(session, job.id)
+    out: dict[str, Any] = {"job_id": job.id, "status": job.status, "solution": job.result}
+    if job.status == "succeeded" and job.result:
+        out["difference_elevation_deg"] = job.result["launcher_elevation_deg"] - start[0]
+        out["difference_azimuth_deg"] = float(np.mod(job.result["launcher_azimuth_deg"] - start[1]
+                                                      + 180.0, 360.0) - 180.0)
+    elif job.status in ("failed", "cancelled"):
+        out["error"] = job.message
+    return out
+
+
+def _public(row: CompensationRecord) -> CompensationPublic:
+    return CompensationPublic(id=row.id, created_at=row.created_at, created_by=row.created_by,
+                              table_id=row.table_id, sounding_id=row.sounding_id, direct=row.direct,
+                              inputs=row.inputs, outputs=row.outputs)
+
+
+@router.post("", response_model=CompensationPublic, status_code=status.HTTP_201_CREATED)
+def create_compensation(body: CompensationCreate, principal: OperatorDep, state: StateDep,
+                        session: SessionDep) -> CompensationPublic:
+    """Weighted wind (from `layers` or `sounding_id`, exactly one), the launcher setting read from the
+    table, flags (wind above the table, settings outside the launcher's limits, a stale table), and
+    with `direct` the direct solve against the same wind. Stored in the launch log."""
+    if (body.layers is None) == (body.sounding_id is None):
+        raise InputError("layers", "both" if body.layers else "neither",
+                         "exactly one of layers and sounding_id")
+    stored = stored_table(state, session, body.table_id)
+    table = stored.table
+    if table.layers is None or table.design_shape is None:
+        raise InputError("table_id", body.table_id, "a table that carries its layers and design shape "
+                         "(built from a vehicle), to weigh winds against")
+    newest = vehicles.newest_version_number(session, stored.vehicle)
+    warnings: list[str] = []
+    if body.layers is not None:
+        winds = layer_winds(body.layers)
+        weighted = weigh_layers(winds, table.layers, table.design_shape, table.sensitivity)
+        profile: WindProfile | None = layer_profile(winds, table.layers) if body.direct else None
+    else:
+        assert body.sounding_id is not None
+        sounding_id = body.sounding_id
+        sounding = state.cached(state.sounding_cache, sounding_id,
+                                lambda: read_stored(soundings.get(session, sounding_id, with_original=True)))
+        profile = sounding.wind_profile()
+        weighted = weigh_profile(profile, table.layers, table.design_shape)
+        warnings += list(sounding.warnings)
+        if table.sensitivity is not None:
+            warnings += sounding.check(table.sensitivity.h_e_m, layer_bounds_m=table.layers.top_m)
+    firing_azimuth = table.nominal.azimuth_deg if body.firing_azimuth_deg is None else body.firing_azimuth_deg
+    setting = table.lookup(weighted.speed_m_s, weighted.from_deg, firing_azimuth)
+    flags = list(setting.flags) + (["stale_table"] if newest > stored.version else [])
+    warnings += list(weighted.flags) + [t for t in setting.to_dict()["flag_messages"]]
+    if "stale_table" in flags:
+        warnings.append(f"the table was built for {stored.vehicle} version {stored.version}; the "
+                        f"vehicle is now at version {newest}: build a new table")
+    direct = None
+    if body.direct:
+        assert profile is not None
+        direct = _direct(state, principal, stored, profile, table.nominal.toward(firing_azimuth),
+                         (setting.launcher_elevation_deg, setting.launcher_azimuth_deg))
+        if direct["status"] != "succeeded":
+            flags.append("direct_not_finished")
+        elif not direct["solution"]["converged"]:
+            flags.append("direct_not_converged")
+    outputs = {"vehicle": {"name": stored.vehicle, "version": stored.version, "latest_version": newest},
+               "stale_table": newest > stored.version, "firing_azimuth_deg": firing_azimuth,
+               "weighted_wind": weighted.to_dict("m/s"), "setting": setting.to_dict(), "direct": direct,
+               "flags": flags, "warnings": warnings}
+    row = compensations.add(session, created_by=principal.name, table_id=body.table_id,
+                            sounding_id=body.sounding_id, direct=body.direct,
+                            inputs=body.model_dump(mode="json", exclude_none=True), outputs=outputs)
+    return _public(row)
+
+
+@router.get("", response_model=list[CompensationPublic])
+def launch_log(_viewer: ViewerDep, session: SessionDep,
+               table_id: Annotated[int | None, Query(description="only this table's entries")] = None,
+               limit: Annotated[int, Query(ge=1, le=500)] = 50,
+               offset: Annotated[int, Query(ge=0)] = 0) -> list[CompensationPublic]:
+    """The launch log, newest first: who, when, inputs and outputs."""
+    rows = compensations.list_log(session, limit=limit, offset=offset, table_id=table_id)
+    return [_public(r) for r in rows]
+
+
+@router.get("/{compensation_id}", response_model=CompensationPublic)
+def get_compensation(compensation_id: int, _viewer: ViewerDep, session: SessionDep) -> CompensationPublic:
+    return _public(compensations.get(session, compensation_id))

@@ -1,0 +1,138 @@
+"""Soundings: upload a file (multipart, kept byte for byte) or send JSON levels; read them back."""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Query, Request, Response, status
+from starlette.datastructures import UploadFile
+
+from app.api.deps import OperatorDep, SessionDep, StateDep, ViewerDep
+from app.api.schemas import SoundingCreate, SoundingPublic, SoundingSummary
+from app.db.models import SoundingRecord
+from app.db.repositories import soundings
+from app.errors import SoundingError
+from app.soundings import Sounding, read_sounding
+
+router = APIRouter(prefix="/api/soundings", tags=["soundings"])
+
+_UPLOAD_BODY = {
+    "requestBody": {
+        "required": True,
+        "content": {
+            "multipart/form-data": {"schema": {
+                "type": "object", "required": ["file"],
+                "properties": {
+                    "file": {"type": "string", "format": "binary",
+                             "description": "the sounding file (Wyoming, IGRA 2, SHARPpy, CSV)"},
+                    "format": {"type": "string", "description": "force a format (default: detected)"},
+                    "launcher_elevation_m": {"type": "number",
+                                             "description": "launcher height above sea level, m"},
+                    "time": {"type": "string",
+                             "description": "which sounding of a file holding several"}}}},
+            "application/json": {"schema": SoundingCreate.model_json_schema(
+                ref_template="#/components/schemas/{model}")},
+        },
+    }
+}
+
+_CSV_COLUMNS = ("altitude_m", "pressure_pa", "temperature_k", "from_deg", "speed_m_s")
+
+
+def parse_options(row: SoundingRecord) -> dict[str, Any]:
+    """How a stored sounding was read, so that it can be read again from its original bytes."""
+    return dict(row.profile.get("read_options") or {})
+
+
+def read_stored(row: SoundingRecord) -> Sounding:
+    """The Sounding of a stored record, read again from its original bytes with the same options."""
+    options = parse_options(row)
+    original = row.original
+    if options.pop("json_levels", False):
+        original = _levels_as_csv(SoundingCreate.model_validate_json(original)).encode()
+    return read_sounding(original, filename=row.filename, **options)
+
+
+def _levels_as_csv(body: SoundingCreate) -> str:
+    # JSON levels go through the generic CSV reader so that they get the same checks as a file.
+    lines = [f"# {key}: {value}" for key, value in (("station", body.station), ("time", body.time))
+             if value]
+    lines.append("altitude_m_agl,pressure_pa,temperature_k,from_deg,speed_m_s")
+    for level in body.levels:
+        values = [getattr(level, key) for key in _CSV_COLUMNS]
+        lines.append(",".join("" if v is None else repr(float(v)) for v in values))
+    return "\n".join(lines) + "\n"
+
+
+def _form_float(value: Any, field: str) -> float | None:
+    if value is None or value == "":
+        return None
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise SoundingError(field, value, "a number (m above sea level)") from None
+
+
+@router.post("", response_model=SoundingPublic, status_code=status.HTTP_201_CREATED,
+             openapi_extra=_UPLOAD_BODY)
+async def create_sounding(request: Request, principal: OperatorDep, session: SessionDep) -> SoundingPublic:
+    """Store a sounding: a multipart upload (field `file`) or JSON levels. Returns its id, the parsed
+    profile and the warnings the operator must see. Nothing is stored when the file cannot be read."""
+    content_type = request.headers.get("content-type", "")
+    options: dict[str, Any] = {}
+    if content_type.startswith("multipart/form-data"):
+        form = await request.form(max_files=1)
+        upload = form.get("file")
+        if not isinstance(upload, UploadFile):
+            raise SoundingError("file", None, "a multipart field 'file' holding the sounding file")
+        original = await upload.read()
+        filename = upload.filename or "sounding"
+        for key in ("format", "time"):
+            value = form.get(key)
+            if isinstance(value, str) and value:
+                options[key] = value
+        elevation = _form_float(form.get("launcher_elevation_m"), "launcher_elevation_m")
+        if elevation is not None:
+            options["launcher_elevation_m"] = elevation
+        sounding = read_sounding(original, filename=filename, **options)
+    elif content_type.startswith("application/json"):
+        original = await request.body()
+        body = SoundingCreate.model_validate_json(original)  # a ValidationError -> 422 by field
+        filename = body.name
+        if body.launcher_elevation_m is not None:
+            options["launcher_elevation_m"] = body.launcher_elevation_m
+        sounding = read_sounding(_levels_as_csv(body).encode(), filename=filename, **options)
+        options["json_levels"] = True
+    else:
+        raise SoundingError("content-type", content_type or None,
+                            "multipart/form-data (a file) or application/json (levels)")
+    profile = sounding.to_dict() | {"read_options": options}
+    row = soundings.add(session, filename=filename, format=sounding.format, original=original,
+                        profile=profile, warnings=list(sounding.warnings), created_by=principal.name)
+    return SoundingPublic.model_validate(row)
+
+
+@router.get("", response_model=list[SoundingSummary])
+def list_soundings(_viewer: ViewerDep, session: SessionDep,
+                   limit: Annotated[int, Query(ge=1, le=500)] = 50,
+                   offset: Annotated[int, Query(ge=0)] = 0) -> list[SoundingSummary]:
+    """The newest soundings first (without their levels)."""
+    return [SoundingSummary.model_validate(r) for r in soundings.list_recent(session, limit, offset)]
+
+
+@router.get("/{sounding_id}", response_model=SoundingPublic)
+def get_sounding(sounding_id: int, _viewer: ViewerDep, session: SessionDep) -> SoundingPublic:
+    return SoundingPublic.model_validate(soundings.get(session, sounding_id))
+
+
+@router.get("/{sounding_id}/original", response_class=Response,
+            responses={200: {"content": {"application/octet-stream": {}}}})
+def get_sounding_original(sounding_id: int, _viewer: ViewerDep, session: SessionDep,
+                          _state: StateDep) -> Response:
+    """The file exactly as it was uploaded."""
+    row = soundings.get(session, sounding_id, with_original=True)
+    safe = json.dumps(row.filename)[1:-1].replace('"', "")
+    return Response(row.original, media_type="application/octet-stream",
+                    headers={"Content-Disposition": f'attachment; filename="{safe}"',
+                             "X-Content-SHA256": row.original_sha256})

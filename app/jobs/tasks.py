@@ -1,0 +1,102 @@
+"""The work of each job kind: load what the job names from the database, call app.method with the
+job's progress and cancel callbacks, store or return the result. Each task is a top-level function
+(job parameters are plain JSON), so that any worker process can run it.
+
+    table        build a compensation table (paper or exact) for a vehicle version; stores it
+    sensitivity  the gust runs, S(h), h_e, t_e and the layers of a vehicle version
+    direct       the direct solve against one wind profile
+    checks       fly launcher settings through winds and report the errors at t_e
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from app.core.vehicle import Vehicle, parse_vehicle
+from app.core.wind import WindProfile
+from app.db.engine import session_scope
+from app.db.repositories import tables, vehicles
+from app.jobs.worker import JobContext, TaskFn
+from app.method import (
+    Nominal,
+    analyse_vehicle,
+    build_exact_table,
+    build_paper_table,
+    check_setting,
+    direct_solve,
+    read_runs_csv,
+)
+
+
+def load_vehicle_version(context: JobContext, vehicle_version_id: int) -> Vehicle:
+    with session_scope(context.sessions) as session:
+        definition = vehicles.get_by_id(session, vehicle_version_id).definition
+    return parse_vehicle(definition)
+
+
+def profile_to_dict(profile: WindProfile) -> dict[str, Any]:
+    """A wind profile as job parameters (plain lists)."""
+    return {"altitude_m": profile.altitude_m.tolist(), "north_m_s": profile.north_m_s.tolist(),
+            "east_m_s": profile.east_m_s.tolist(), "label": profile.label}
+
+
+def profile_from_dict(data: dict[str, Any]) -> WindProfile:
+    return WindProfile(np.asarray(data["altitude_m"]), np.asarray(data["north_m_s"]),
+                       np.asarray(data["east_m_s"]), str(data.get("label", "")))
+
+
+def table_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
+    vehicle = load_vehicle_version(context, params["vehicle_version_id"])
+    callbacks = {"progress": context.progress, "should_cancel": context.should_cancel}
+    if params["mode"] == "paper":
+        runs = read_runs_csv(params["runs_csv"]) if params.get("runs_csv") else None
+        table = build_paper_table(vehicle, runs=runs, t_e_s=params.get("t_e_s"),
+                                  direction_step_deg=params["direction_step_deg"],
+                                  refine_tol_deg=params["refine_tol_deg"], **callbacks)
+    else:
+        speeds = params.get("speeds_m_s")
+        table = build_exact_table(vehicle, speeds_m_s=np.asarray(speeds) if speeds else None,
+                                  direction_step_deg=params["direction_step_deg"],
+                                  tol_deg=params["tol_deg"], refine_tol_deg=params["refine_tol_deg"],
+                                  t_e_s=params.get("t_e_s"), **callbacks)
+    data = table.to_dict()
+    with session_scope(context.sessions) as session:
+        row = tables.add(session, vehicle_version_id=params["vehicle_version_id"], mode=params["mode"],
+                         params=params, request_key=context.request_key, data=data,
+                         job_id=context.job_id, created_by=context.created_by)
+        table_id = row.id
+    unsolved = table.unsolved_points()
+    return {"table_id": table_id, "unsolved_points": len(unsolved), "notes": table.notes}
+
+
+def sensitivity_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
+    vehicle = load_vehicle_version(context, params["vehicle_version_id"])
+    analysis = analyse_vehicle(vehicle, t_e_s=params.get("t_e_s"), progress=context.progress,
+                               should_cancel=context.should_cancel)
+    return {"nominal": analysis.nominal.to_dict(), "sensitivity": analysis.sensitivity.to_dict(),
+            "design_shape": analysis.shape.to_dict()}
+
+
+def direct_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
+    vehicle = load_vehicle_version(context, params["vehicle_version_id"])
+    solution = direct_solve(vehicle, profile_from_dict(params["wind"]), Nominal.from_dict(params["nominal"]),
+                            start_elevation_deg=params.get("start_elevation_deg"),
+                            start_azimuth_deg=params.get("start_azimuth_deg"),
+                            progress=context.progress, should_cancel=context.should_cancel)
+    return solution.to_dict()
+
+
+def checks_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
+    vehicle = load_vehicle_version(context, params["vehicle_version_id"])
+    winds = [profile_from_dict(w) for w in params["winds"]]
+    context.progress(0.0, f"flying {len(winds)} checks")
+    result = check_setting(vehicle, np.asarray(params["elevation_deg"], float),
+                           np.asarray(params["azimuth_deg"], float), winds,
+                           Nominal.from_dict(params["nominal"]))
+    return {"checks": [result.record(i) for i in range(len(winds))]}
+
+
+TASKS: dict[str, TaskFn] = {"table": table_task, "sensitivity": sensitivity_task, "direct": direct_task,
+                            "checks": checks_task}

@@ -1,0 +1,80 @@
+"""The authorisation matrix: every route against no token and every role.
+
+A role below the route's minimum gets 403, no token 401; a role at or above it gets past the check
+(whatever the dummy request then earns: 200, 404, 422...). A route missing from MINIMUM_ROLE fails
+the test, so that no new route goes unchecked."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from .conftest import ROLES
+
+PUBLIC = None
+MINIMUM_ROLE: dict[tuple[str, str], str | None] = {
+    ("GET", "/api/health"): PUBLIC,
+    ("GET", "/api/me"): "viewer",
+    ("GET", "/api/tokens"): "admin",
+    ("POST", "/api/tokens"): "admin",
+    ("DELETE", "/api/tokens/{token_id}"): "admin",
+    ("GET", "/api/vehicles"): "viewer",
+    ("POST", "/api/vehicles"): "engineer",
+    ("GET", "/api/vehicles/{name}"): "viewer",
+    ("GET", "/api/vehicles/{name}/versions/{version}"): "viewer",
+    ("POST", "/api/soundings"): "operator",
+    ("GET", "/api/soundings"): "viewer",
+    ("GET", "/api/soundings/{sounding_id}"): "viewer",
+    ("GET", "/api/soundings/{sounding_id}/original"): "viewer",
+    ("POST", "/api/tables"): "engineer",
+    ("GET", "/api/tables"): "viewer",
+    ("GET", "/api/tables/{table_id}"): "viewer",
+    ("GET", "/api/jobs"): "viewer",
+    ("GET", "/api/jobs/{job_id}"): "viewer",
+    ("DELETE", "/api/jobs/{job_id}"): "operator",
+    ("POST", "/api/compensations"): "operator",
+    ("GET", "/api/compensations"): "viewer",
+    ("GET", "/api/compensations/{compensation_id}"): "viewer",
+}
+
+
+def _api_routes(api: Any) -> set[tuple[str, str]]:
+    """Every (method, path) under /api, as the OpenAPI document lists them."""
+    paths = api.get("/openapi.json", role=None).json()["paths"]
+    return {(method.upper(), path) for path, ops in paths.items() if path.startswith("/api")
+            for method in ops}
+
+
+def _concrete(path: str) -> str:
+    for name in ("token_id", "sounding_id", "table_id", "compensation_id", "version"):
+        path = path.replace("{" + name + "}", "987654")
+    return path.replace("{name}", "no-such-vehicle").replace("{job_id}", "no-such-job")
+
+
+def test_every_route_is_in_the_matrix(api: Any) -> None:
+    assert _api_routes(api) == set(MINIMUM_ROLE)
+
+
+@pytest.mark.parametrize("caller", [None, *ROLES], ids=["no-token", *ROLES])
+def test_matrix(api: Any, caller: str | None) -> None:
+    wrong = []
+    for (method, path), minimum in sorted(MINIMUM_ROLE.items()):
+        kwargs = {"json": {}} if method == "POST" else {}
+        status = api.request(method, _concrete(path), role=caller, **kwargs).status_code
+        if minimum is PUBLIC:
+            allowed = True
+        elif caller is None:
+            allowed = False
+            if status != 401:
+                wrong.append(f"{method} {path}: {status}, expected 401 without a token")
+            continue
+        else:
+            allowed = ROLES.index(caller) >= ROLES.index(minimum)
+        if allowed and status in (401, 403):
+            wrong.append(f"{method} {path}: {status} for {caller}, who may call it")
+        if not allowed and status != 403:
+            wrong.append(f"{method} {path}: {status} for {caller}, expected 403 (needs {minimum})")
+        if status >= 500:
+            wrong.append(f"{method} {path}: {status} for {caller}")
+    assert not wrong, "\n".join(wrong)

@@ -1,0 +1,41 @@
+"""Jobs: status, listing, cancellation rules."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from app.db.engine import session_scope
+from app.db.repositories import jobs
+
+
+def _queued_job(api: Any, created_by: str) -> str:
+    with session_scope(api.state.sessions) as session:
+        return jobs.create(session, "sensitivity", {"vehicle_version_id": 1}, "key-" + created_by,
+                           created_by).id
+
+
+def test_status_and_list(table_api: tuple[Any, int]) -> None:
+    api, table_id = table_api
+    listed = api.get("/api/jobs", role="viewer").json()
+    assert len(listed) == 1 and listed[0]["kind"] == "table"
+    job = api.get(f"/api/jobs/{listed[0]['id']}", role="viewer").json()
+    assert (job["status"], job["progress"], job["result"]["table_id"]) == ("succeeded", 1.0, table_id)
+    assert api.get("/api/jobs?status=failed").json() == []
+    assert api.get("/api/jobs?status=lost").status_code == 422
+    assert api.get("/api/jobs/none").status_code == 404
+
+
+def test_cancel_rules(table_api: tuple[Any, int]) -> None:
+    api, _ = table_api
+    finished = api.get("/api/jobs").json()[0]["id"]
+    r = api.delete(f"/api/jobs/{finished}", role="engineer")
+    assert r.status_code == 409 and "succeeded already" in r.json()["detail"]
+    others = _queued_job(api, "engineer-user")
+    r = api.delete(f"/api/jobs/{others}", role="operator")
+    assert r.status_code == 403 and "engineer-user" in r.json()["detail"]
+    own = _queued_job(api, "operator-user")
+    r = api.delete(f"/api/jobs/{own}", role="operator")
+    assert r.status_code == 200 and r.json()["status"] == "cancelled"
+    assert r.json()["message"] == "cancelled by operator-user"
+    assert api.delete(f"/api/jobs/{others}", role="engineer").json()["status"] == "cancelled"
+    assert api.delete("/api/jobs/none", role="engineer").status_code == 404

@@ -1,0 +1,68 @@
+"""Tables: a build job, reuse of the stored table, stale flags, errors naming their field."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+
+def test_build_reuse_list_and_read(table_api: tuple[Any, int]) -> None:
+    api, table_id = table_api
+    again = api.post("/api/tables", role="engineer", json={"vehicle": "testrocket", "mode": "paper"})
+    assert again.status_code == 200
+    assert again.json()["reused"] == "stored table" and again.json()["table_id"] == table_id
+    listed = api.get("/api/tables", role="viewer").json()
+    assert [(t["id"], t["vehicle"], t["vehicle_version"], t["stale"]) for t in listed] == \
+        [(table_id, "testrocket", 1, False)]
+    assert "data" not in listed[0]
+    table = api.get(f"/api/tables/{table_id}", role="viewer").json()
+    assert table["data"]["format"] == "windcomp-compensation-table/1" and table["data"]["mode"] == "paper"
+    assert table["params"]["direction_step_deg"] == 5.0
+    # a different request is a different table
+    other = api.post("/api/tables", role="engineer",
+                     json={"vehicle": "testrocket", "mode": "paper", "direction_step_deg": 2.5})
+    assert other.status_code == 202 and other.json()["job_id"] != again.json()["job_id"]
+
+
+def test_a_table_goes_stale_when_its_vehicle_moves_on(table_api: tuple[Any, int],
+                                                      test_vehicle_body: dict[str, Any]) -> None:
+    api, table_id = table_api
+    edited = copy.deepcopy(test_vehicle_body)
+    edited["description"] = "moved on"
+    assert api.post("/api/vehicles", role="engineer", json=edited).status_code == 201
+    table = api.get(f"/api/tables/{table_id}").json()
+    assert (table["stale"], table["vehicle_version"], table["latest_vehicle_version"]) == (True, 1, 2)
+    assert api.get("/api/tables?vehicle=testrocket").json()[0]["stale"] is True
+    assert api.get("/api/tables?vehicle=other").json() == []
+
+
+def test_errors_name_their_field(api: Any, test_vehicle_body: dict[str, Any]) -> None:
+    r = api.post("/api/tables", role="engineer", json={"vehicle": "nothing", "mode": "paper"})
+    assert r.status_code == 404 and r.json()["detail"] == "vehicle 'nothing' not found"
+    api.post("/api/vehicles", role="engineer", json=test_vehicle_body)
+    cases = [({"vehicle": "testrocket", "mode": "best"}, "mode"),
+             ({"vehicle": "testrocket", "mode": "paper", "direction_step_deg": 7}, "direction_step_deg"),
+             ({"vehicle": "testrocket", "mode": "paper", "speeds_m_s": [5.0]}, "speeds_m_s"),
+             ({"vehicle": "testrocket", "mode": "exact", "runs_csv": "a,b\n"}, "runs_csv"),
+             ({"vehicle": "testrocket", "mode": "paper", "colour": "red"}, "colour"),
+             ({"mode": "paper"}, "vehicle")]
+    for body, field in cases:
+        r = api.post("/api/tables", role="engineer", json=body)
+        assert r.status_code == 422, (body, r.text)
+        assert r.json()["detail"][0]["field"] == field, (body, r.json())
+    body = {"vehicle": "testrocket", "version": 3, "mode": "paper"}
+    r = api.post("/api/tables", role="engineer", json=body)
+    assert r.status_code == 404
+    assert api.get("/api/tables/12345").status_code == 404
+    assert api.get("/api/tables").json() == []  # nothing was stored by the bad requests
+
+
+def test_a_runs_csv_that_is_not_a_table_fails_the_job_with_the_reason(
+        api: Any, test_vehicle_body: dict[str, Any]) -> None:
+    api.post("/api/vehicles", role="engineer", json=test_vehicle_body)
+    r = api.post("/api/tables", role="engineer",
+                 json={"vehicle": "testrocket", "mode": "paper", "runs_csv": "/etc/passwd"})
+    assert r.status_code == 202
+    job = api.get(f"/api/jobs/{r.json()['job_id']}").json()
+    assert job["status"] == "failed" and job["error"]["problems"][0]["field"]
+    assert "root:" not in str(job)  # a line-less text is read as CSV text, never as a server path

@@ -1,0 +1,72 @@
+"""A job end to end through each executor: the process pool, a real Dask LocalCluster, inline."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from app.db.engine import session_scope
+from app.db.repositories import tables
+from app.jobs.executors import DaskExecutor, InlineExecutor, ProcessExecutor
+from app.jobs.runner import JobRunner
+
+from .conftest import FINISHED, JobDatabase, exact_params, paper_params
+
+
+def _check_table_job(job_db: JobDatabase, runner: JobRunner, params: dict[str, Any]) -> None:
+    job, reused = runner.request("table", params, "engineer")
+    assert not reused
+    again, reused = runner.request("table", params, "engineer")  # identical while it runs: reused
+    if job_db.job(job.id).status in ("queued", "running"):
+        assert reused and again.id == job.id
+    row = job_db.wait_for(job.id, lambda r: r.status in FINISHED)
+    assert row.status == "succeeded", row.message
+    assert row.progress == 1.0 and row.attempt == 1 and row.started_at is not None
+    with session_scope(job_db.sessions) as session:
+        table, version, _newest = tables.get(session, row.result["table_id"])
+        assert table.job_id == job.id and version.id == job_db.vehicle_version_id
+        assert table.data["format"] == "windcomp-compensation-table/1"
+        assert table.data["mode"] == params["mode"]
+        assert len(table.data["rows"]) == len(table.data["speeds_m_s"]) >= 1
+
+
+def test_table_job_through_the_process_pool(job_db: JobDatabase) -> None:
+    runner = JobRunner(ProcessExecutor(workers=1), job_db.sessions, job_db.url)
+    try:
+        assert runner.executor.health() == {"kind": "process", "status": "ok", "workers": 1}
+        _check_table_job(job_db, runner, exact_params(job_db.vehicle_version_id))
+    finally:
+        runner.shutdown()
+
+
+def test_table_job_through_a_dask_local_cluster(job_db: JobDatabase) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        runner = JobRunner(DaskExecutor(cluster.scheduler_address), job_db.sessions, job_db.url)
+        try:
+            health = runner.executor.health()
+            assert (health["kind"], health["status"], health["workers"]) == ("dask", "ok", 1)
+            _check_table_job(job_db, runner, paper_params(job_db.vehicle_version_id))
+        finally:
+            runner.shutdown()
+
+
+def test_inline_executor_runs_at_submit(job_db: JobDatabase) -> None:
+    runner = JobRunner(InlineExecutor(), job_db.sessions, job_db.url)
+    job, _ = runner.request("sensitivity", {"vehicle_version_id": job_db.vehicle_version_id, "t_e_s": None},
+                            "engineer")
+    assert job.status == "succeeded"
+    sensitivity = job.result["sensitivity"]
+    assert sensitivity["h_e_m"] > 0 and len(sensitivity["layers"]["weight"]) >= 1
+    assert job.result["nominal"]["t_e_s"] > 0
+
+
+def test_a_job_with_bad_input_fails_with_the_reason(job_db: JobDatabase) -> None:
+    runner = JobRunner(InlineExecutor(), job_db.sessions, job_db.url)
+    params = paper_params(job_db.vehicle_version_id) | {"direction_step_deg": 7.0}
+    job, _ = runner.request("table", params, "engineer")
+    assert job.status == "failed"
+    assert job.error["problems"][0]["field"] == "direction_step_deg"
+    assert "direction_step_deg" in job.message
