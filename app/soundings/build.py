@@ -4,7 +4,8 @@ A parser fills ParsedLevels with values already in SI (heights m, pressure Pa, t
 speed m/s, FROM-direction deg; NaN where missing) and the line each level came from.
 build_sounding then drops levels that cannot be used (no height; below-ground extrapolations),
 checks the rest (errors stop the import), turns heights into heights above the launcher and
-attaches the warnings.
+attaches the warnings. Radiosonde heights are geopotential; they are used as geometric heights
+(the difference is under 0.3 % below 20 km, well inside what a sounding resolves).
 """
 
 from __future__ import annotations

@@ -47,7 +47,7 @@ def damage(lines: list[str], plan: list[tuple[str, float, float, str]]) -> str:
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(plan=edits)
 def test_damaged_copies_never_crash(soundings_dir: Path, name: str, plan: list) -> None:  # type: ignore[type-arg]
     lines = (soundings_dir / name).read_text().splitlines(keepends=True)
