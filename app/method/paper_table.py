@@ -299,6 +299,7 @@ def build_paper_table(vehicle: Vehicle | None = None, *, runs: Runs | None = Non
 
     With runs and no vehicle, `nominal` (epsilon_0, Lambda, gamma_p*, t_e) is required and the
     table carries no layers, shape or launcher limits (it can be read, not weighed against).
+    With runs and a vehicle, gamma_p* is the runs' calm run at epsilon_0 unless `nominal` is given.
     Directions every direction_step_deg (<= 5), refined until linear interpolation errs
     < refine_tol_deg.
     """
@@ -309,7 +310,14 @@ def build_paper_table(vehicle: Vehicle | None = None, *, runs: Runs | None = Non
     if vehicle is not None:
         analysis = analyse_vehicle(vehicle, t_e_s=t_e_s, atmosphere=atmosphere,
                                    progress=report.stage(0.0, 0.5), should_cancel=should_cancel)
-        nominal = nominal or analysis.nominal
+        if nominal is None:
+            nominal = analysis.nominal
+            if runs is not None:  # supplied runs carry their own nominal: their calm run at eps0
+                calm0 = np.flatnonzero((runs.speed_m_s == 0) & (np.abs(
+                    runs.elevation_deg - nominal.elevation_deg) < 1e-6))
+                if calm0.size:
+                    nominal = Nominal(nominal.elevation_deg, nominal.azimuth_deg, nominal.t_e_s,
+                                      float(runs.gamma_p_te_deg[calm0[0]]), nominal.altitude_te_m)
     if nominal is None:
         raise InputError("nominal", None, "the nominal elevation, azimuth and gamma_p* with runs "
                          "and no vehicle")

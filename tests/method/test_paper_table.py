@@ -130,3 +130,14 @@ def test_incomplete_run_sets_are_refused(table1, shotput_nominal) -> None:
                                                         "gamma_p_te_deg", "gamma_y_prime_te_deg")))
     with pytest.raises(InputError, match="three or more elevations"):
         PaperCurves(only_78, shotput_nominal)
+
+
+def test_runs_with_a_vehicle_take_gamma_p_star_from_their_calm_run(test_vehicle, test_analysis) -> None:
+    from app.method import simulate_runs
+
+    runs = simulate_runs(test_analysis)
+    shifted = type(runs)(runs.elevation_deg, runs.psi_w_deg, runs.speed_m_s,
+                         runs.gamma_p_te_deg + 0.5, runs.gamma_y_prime_te_deg, "shifted")
+    table = build_paper_table(test_vehicle, runs=shifted)
+    assert table.nominal.gamma_p_te_deg == pytest.approx(test_analysis.nominal.gamma_p_te_deg + 0.5)
+    assert table.layers is not None and table.elevation_limits_deg == (60.0, 90.0)
