@@ -109,8 +109,10 @@ def region_warnings(sounding: Sounding, h_e_m: float, layer_thickness_m: float |
     """What is wrong with the wind in the wind-sensitive region 0..h_e_m (heights above the launcher).
 
     layer_thickness_m: the widest gap between wind levels allowed there (default h_e / 20, the
-    note's 20 layers). layer_bounds_m: optional (n+1,) layer boundaries; a layer with no wind
-    level inside it is reported. Returns a list of warnings (empty when all is well).
+    note's 20 layers). layer_bounds_m: optional increasing layer boundaries from the launcher up,
+    (n+1,) for n layers; when the first is above 0 the launcher (0) is taken as the first bound,
+    so the layers' tops alone will do. A layer with no wind level inside it is reported.
+    Returns a list of warnings (empty when all is well).
     """
     if not h_e_m > 0:
         return [f"h_e = {h_e_m} m is not a height above the launcher; the region was not checked"]
@@ -140,6 +142,8 @@ def region_warnings(sounding: Sounding, h_e_m: float, layer_thickness_m: float |
                    + (f"; ... ({len(gaps)} in all)" if len(gaps) > 8 else ""))
     if layer_bounds_m is not None:
         bounds = np.asarray(layer_bounds_m, dtype=float)
+        if bounds.size and bounds[0] > 0:
+            bounds = np.concatenate([[0.0], bounds])
         empty = [k + 1 for k in range(bounds.size - 1)
                  if not np.any((alt >= bounds[k]) & (alt <= bounds[k + 1]))]
         if empty:

@@ -147,6 +147,9 @@ def test_region_layers_without_a_level() -> None:
     warnings = profile([0, 50, 400, 1200]).check(1_000.0, layer_thickness_m=1000.0,
                                                  layer_bounds_m=[0, 100, 200, 300, 1000])
     assert warnings == ["2 layer(s) contain no wind level and take interpolated wind: layer 2, 3"]
+    tops_only = profile([0, 50, 400, 1200]).check(1_000.0, layer_thickness_m=1000.0,
+                                                  layer_bounds_m=[100, 200, 300, 1000])
+    assert tops_only == warnings
 
 
 def test_region_default_layer_is_a_twentieth_of_h_e() -> None:
