@@ -3,7 +3,7 @@
 // render(main, params) and may return a cleanup function.
 
 import { storedToken } from "./api.js";
-import { banner, h } from "./dom.js";
+import { banner, fill, h } from "./dom.js";
 import { session, signIn, signOut } from "./session.js";
 
 const PAGES = {
@@ -25,10 +25,10 @@ function parseHash() {
 function renderWho() {
   const who = document.getElementById("who");
   if (!session.signedIn) {
-    who.replaceChildren(h("a", { href: "#/signin", style: "color:#fff" }, "Sign in"));
+    fill(who, h("a", { href: "#/signin", style: "color:#fff" }, "Sign in"));
     return;
   }
-  who.replaceChildren(
+  fill(who, 
     h("span", { id: "who-name" }, session.name || "signed in"),
     h("span", { class: "role", id: "who-role" }, session.role),
     h("button", { type: "button", id: "sign-out", onclick: () => { signOut(); location.hash = "#/signin"; route(); } },
@@ -49,14 +49,14 @@ export async function route() {
   cleanup = null;
   const main = document.getElementById("page");
   main.dataset.ready = "false";
-  main.replaceChildren(h("p", { class: "muted" }, "Loading…"));
+  fill(main, h("p", { class: "muted" }, "Loading…"));
   main.dataset.page = page;
   try {
     const module = await PAGES[page]();
-    main.replaceChildren();
+    fill(main);
     cleanup = (await module.render(main, rest)) || null;
   } catch (err) {
-    main.replaceChildren(h("div", { class: "form-errors" }, `This page failed: ${err.message}`));
+    fill(main, h("div", { class: "form-errors" }, `This page failed: ${err.message}`));
     if (err.status === 401) { signOut(); location.hash = "#/signin"; }
   }
   main.dataset.ready = "true";

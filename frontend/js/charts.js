@@ -29,6 +29,8 @@ function axis(text, extra = {}) {
 
 export function draw(el, traces, layout) {
   el.classList.add("chart");
+  // a placeholder message in the element must go before plotly draws there
+  if (!el.classList.contains("js-plotly-plot")) el.replaceChildren();
   return plotly().react(el, traces, layout, CONFIG).then(() => { el.dataset.drawn = "true"; });
 }
 
@@ -83,12 +85,14 @@ export function weightingChart(el, layers, { heightUnit, speedUnit, profile } = 
   const stepX = [];
   const eqX = [];
   const dirX = [];
+  // a staircase: each layer's value held from its bottom to its top (a log axis cannot show 0,
+  // so the ground is drawn at 1 height unit)
   for (const layer of layers) {
     const bottom = Math.max(layer.bottom, 1);
-    stepY.push(bottom, layer.top, null);
-    stepX.push(layer.speed, layer.speed, null);
-    eqX.push(layer.equivalent_speed, layer.equivalent_speed, null);
-    dirX.push(layer.from_deg, layer.from_deg, null);
+    stepY.push(bottom, layer.top);
+    stepX.push(layer.speed, layer.speed);
+    eqX.push(layer.equivalent_speed, layer.equivalent_speed);
+    dirX.push(layer.from_deg, layer.from_deg);
   }
   const mids = layers.map((l) => Math.sqrt(Math.max(l.bottom, 1) * l.top));
   const traces = [

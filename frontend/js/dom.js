@@ -18,6 +18,13 @@ export function h(tag, attrs = {}, ...children) {
   return el;
 }
 
+/** Replace an element's children (nodes, text, arrays; null and false are skipped). */
+export function fill(el, ...children) {
+  el.replaceChildren();
+  append(el, children);
+  return el;
+}
+
 /** Append children (nodes, text, arrays; null and false are skipped). */
 export function put(el, ...children) {
   append(el, children);

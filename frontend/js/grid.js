@@ -21,7 +21,7 @@ export class LayerGrid {
         const input = h("input", {
           type: "text", inputmode: "decimal", autocomplete: "off", spellcheck: "false",
           class: "cell", "aria-label": `layer ${row + 1} ${column === "speed" ? "speed" : "direction from"}`,
-          dataset: { row, col, field: `layers.${row}.${column === "speed" ? "speed" : "from"}` },
+          dataset: { row, col, field: `layers.${row}.${column}` },
         });
         input.addEventListener("keydown", (event) => this.onKey(event, row, col));
         input.addEventListener("paste", (event) => this.onPaste(event, row, col));

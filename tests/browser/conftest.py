@@ -131,6 +131,28 @@ def _wait_for_health(proc: subprocess.Popen[bytes], url: str, log_path: Path) ->
                        f"{log_path.read_text(errors='replace')[-3000:]}")
 
 
+def build_table(service: Service, request: dict[str, Any], timeout_s: float = 120.0) -> int:
+    """Build a table through the API (a job in the pool) and return its id."""
+    with service.client("engineer") as client:
+        accepted = client.post("/api/tables", json=request)
+        assert accepted.status_code in (200, 202), accepted.text
+        body = accepted.json()
+        deadline = time.monotonic() + timeout_s
+        while body.get("table_id") is None:
+            assert time.monotonic() < deadline, f"table job did not finish: {body}\n{service.log_tail()}"
+            time.sleep(0.3)
+            job = client.get(f"/api/jobs/{accepted.json()['job_id']}").json()
+            assert job["status"] not in ("failed", "cancelled"), job
+            body = job.get("result") or {}
+    return int(body["table_id"])
+
+
+@pytest.fixture(scope="session")
+def paper_table_id(service: Service) -> int:
+    """A paper-mode table of the test vehicle (the note's procedure from our own runs)."""
+    return build_table(service, {"vehicle": "testrocket", "mode": "paper"})
+
+
 @pytest.fixture(scope="session")
 def artifacts() -> Path:
     folder = Path(os.environ.get("WINDCOMP_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts" / "screenshots"))

@@ -5,7 +5,7 @@
 
 import { ApiError, api, get } from "../api.js";
 import { COLOURS, compensationChart, lineChart } from "../charts.js";
-import { banner, clearErrors, field, h, num, put, showErrors, when } from "../dom.js";
+import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
 import { cancelJob, followJob, progressBar } from "../jobs.js";
 import { can, session } from "../session.js";
 import { SPEED_UNITS, heightIn, listOf, speedIn } from "../units.js";
@@ -17,7 +17,7 @@ export async function render(main) {
   const tablesPanel = h("section", { class: "panel", id: "tables-panel" });
   const detail = h("section", { id: "table-detail" });
   put(main, h("h1", {}, "Analysis"),
-    can("build_table") ? buildPanel(vehicles, () => loadTables(tablesPanel, detail))
+    can("build_table") ? buildPanel(vehicles, (id) => loadTables(tablesPanel, detail, id))
       : h("p", { class: "muted" }, `Building tables needs the role engineer (you are ${session.role}).`),
     tablesPanel, detail,
     can("run_analysis") ? checkPanel(vehicles) : null);
@@ -30,8 +30,20 @@ function buildPanel(vehicles, onBuilt) {
   const vehicle = h("select", { id: "build-vehicle" }, vehicles.map((v) => h("option", { value: v.name }, `${v.name} (v${v.version})`)));
   const mode = h("select", { id: "build-mode" }, h("option", { value: "exact" }, "exact (Newton on the full simulation)"),
     h("option", { value: "paper" }, "paper (the note's procedure)"));
-  const speeds = h("input", { type: "text", id: "build-speeds", size: 18, placeholder: "the vehicle's" });
+  const speeds = h("input", { type: "text", id: "build-speeds", size: 16, placeholder: "the vehicle's" });
   const step = h("input", { type: "text", id: "build-step", size: 6, value: "5" });
+  const refine = h("input", { type: "text", id: "build-refine", size: 6, value: "0.1" });
+  const tol = h("input", { type: "text", id: "build-tol", size: 6, value: "0.01" });
+  const te = h("input", { type: "text", id: "build-te", size: 6, placeholder: "vehicle's rule" });
+  const runs = h("input", { type: "file", id: "build-runs", accept: ".csv,text/csv" });
+  const exactOnly = [field("Design speeds", speeds, { name: "speeds_m_s", unit: "m/s, comma-separated", hint: "blank: the vehicle's design speeds" }),
+    field("Newton tolerance", tol, { name: "tol_deg", unit: "deg" })];
+  const paperOnly = [field("Runs (optional)", runs, { name: "runs_csv", hint: "a CSV shaped like the note's Table I, from your own simulator" })];
+  const showMode = () => {
+    exactOnly.forEach((el) => { el.hidden = mode.value !== "exact"; });
+    paperOnly.forEach((el) => { el.hidden = mode.value !== "paper"; });
+  };
+  mode.addEventListener("change", showMode);
   const bar = progressBar("build-progress");
   const status = h("div", { id: "build-status", "aria-live": "polite" });
   const cancel = h("button", { type: "button", id: "build-cancel", hidden: true }, "Cancel");
@@ -41,11 +53,14 @@ function buildPanel(vehicles, onBuilt) {
     h("div", { class: "row" },
       field("Vehicle", vehicle, { name: "vehicle" }),
       field("Mode", mode, { name: "mode" }),
-      field("Design speeds", speeds, { name: "speeds_m_s", unit: "m/s, comma-separated", hint: "blank: the vehicle's design speeds" }),
+      exactOnly, paperOnly,
       field("Direction step", step, { name: "direction_step_deg", unit: "deg", hint: "5 or finer" }),
+      field("Refine until", refine, { name: "refine_tol_deg", unit: "deg", hint: "interpolation error" }),
+      field("t_e", te, { name: "t_e_s", unit: "s", hint: "blank: the vehicle's rule" }),
       build, cancel),
     h("div", { class: "form-errors", hidden: true }),
     h("div", { style: "margin-top:0.75rem" }, bar.element), status);
+  showMode();
   let jobId = null;
   cancel.addEventListener("click", async () => {
     if (!jobId) return;
@@ -54,30 +69,37 @@ function buildPanel(vehicles, onBuilt) {
   form.addEventListener("submit", async (event) => {
     event.preventDefault();
     clearErrors(form);
-    status.replaceChildren();
+    fill(status);
     bar.set(0, "submitting…");
-    const body = { vehicle: vehicle.value, mode: mode.value };
-    if (speeds.value.trim()) body.speeds_m_s = speeds.value.split(/[,\s]+/).filter(Boolean).map(numberOrText);
-    if (step.value.trim()) body.direction_step_deg = numberOrText(step.value.trim());
+    // values go as typed: the service refuses what is not a number, at its field
+    const body = { vehicle: vehicle.value, mode: mode.value, direction_step_deg: numberOrText(step.value.trim()),
+      refine_tol_deg: numberOrText(refine.value.trim()) };
+    if (te.value.trim()) body.t_e_s = numberOrText(te.value.trim());
+    if (mode.value === "exact") {
+      body.tol_deg = numberOrText(tol.value.trim());
+      if (speeds.value.trim()) body.speeds_m_s = speeds.value.split(/[,;\s]+/).filter(Boolean).map(numberOrText);
+    } else if (runs.files.length) {
+      body.runs_csv = await runs.files[0].text();
+    }
     build.disabled = true;
     try {
       const accepted = await api("POST", "/api/tables", { json: body });
       let tableId = accepted.table_id ?? null;
-      if (accepted.job_id && !(accepted.reused === "stored table" && tableId)) {
+      if (accepted.reused === "stored table") {
+        bar.set(1, "an identical table is stored already: no new build", "succeeded");
+      } else {
         jobId = accepted.job_id;
-        cancel.hidden = false;
+        cancel.hidden = !can("cancel_job");
         following = followJob(jobId, (job) => bar.set(job.progress, `${job.status}: ${job.message || ""}`, job.status));
         const job = await following.promise;
         tableId = job.result?.table_id ?? tableId;
-      } else {
-        bar.set(1, "an identical table is stored already", "succeeded");
       }
-      status.replaceChildren(h("p", { class: "flag ok", id: "build-done" }, `Table #${tableId} is ready.`, " ",
+      fill(status, h("p", { class: "flag ok", id: "build-done" }, `Table #${tableId} is ready.`, " ",
         h("a", { href: "#/countdown" }, "Use it in the countdown")));
       await onBuilt(tableId);
     } catch (err) {
-      if (err instanceof ApiError && err.status === 422 && err.problems.length) showErrors(form, err);
-      status.replaceChildren(h("p", { class: "flag bad", id: "build-failed" }, `Not built: ${err.message}`));
+      if (err instanceof ApiError && err.problems.length) showErrors(form, err);
+      fill(status, h("p", { class: "flag bad", id: "build-failed" }, `Not built: ${err.message}`));
     } finally {
       build.disabled = false;
       cancel.hidden = true;
@@ -100,7 +122,7 @@ async function loadTables(panel, detail, selectId) {
     h("td", { class: "num" }, `#${t.id}`), h("td", {}, `${t.vehicle ?? "?"} v${t.vehicle_version ?? "?"}`),
     h("td", {}, t.mode), h("td", {}, t.stale ? h("span", { class: "tag bad" }, "stale") : "current"),
     h("td", {}, when(t.created_at)), h("td", {}, t.created_by ?? ""))));
-  panel.replaceChildren(h("h2", {}, "Stored tables"),
+  fill(panel, h("h2", {}, "Stored tables"),
     tables.length ? h("table", { class: "data", id: "table-list" },
       h("thead", {}, h("tr", {}, ["Table", "Vehicle", "Mode", "State", "Built", "By"].map((x) => h("th", {}, x)))), body)
       : h("p", { class: "muted" }, "No tables stored yet."));
@@ -121,7 +143,7 @@ async function showTable(detail, id) {
   };
   const nominal = data.nominal ?? {};
   const sens = data.sensitivity;
-  detail.replaceChildren(
+  fill(detail, 
     h("section", { class: "panel", id: "table-summary" },
       h("h2", {}, `Table #${t.id}: ${data.mode} mode for ${t.vehicle ?? data.vehicle?.name} v${t.vehicle_version ?? "?"}`,
         t.stale ? h("span", { class: "tag bad" }, " stale") : null),
@@ -131,7 +153,7 @@ async function showTable(detail, id) {
         h("dt", {}, "Design speeds"), h("dd", {}, (data.speeds_m_s ?? []).map((v) => `${num(v, 2)} m/s (${num(speedIn(v, unit), 1)} ${unit})`).join(", ")),
         h("dt", {}, "Directions"), h("dd", {}, `${(data.rows ?? []).map((r) => r.relative_direction_deg.length).join(" / ")} per speed`),
         h("dt", {}, "Unsolved points"), h("dd", {}, String(countUnsolved(data))),
-        h("dt", {}, "Settings"), h("dd", {}, h("code", {}, JSON.stringify(data.settings ?? {}))),
+        h("dt", {}, "Settings"), h("dd", {}, Object.entries(data.settings ?? {}).map(([k, v]) => `${k} ${JSON.stringify(v)}`).join(" · ")),
         (data.notes ?? []).length ? [h("dt", {}, "Notes"), h("dd", {}, h("ul", {}, data.notes.map((n) => h("li", {}, n))))] : null),
       els.fig12),
     sens ? h("section", { class: "panel" }, h("h2", {}, "Wind sensitivity (Figure 13)"), els.sens,
@@ -256,13 +278,13 @@ function checkPanel(vehicles) {
       azimuth_deg: numberOrText(azimuth.value.trim()), units: units.value };
     if (sounding.value.trim()) body.sounding_id = numberOrText(sounding.value.trim());
     else { body.wind_speed = numberOrText(speed.value.trim()); body.wind_from_deg = numberOrText(from.value.trim()); }
-    result.replaceChildren(h("p", { class: "muted" }, "Flying…"));
+    fill(result, h("p", { class: "muted" }, "Flying…"));
     try {
       let answer = await api("POST", "/api/checks", { json: body });
       if (answer.job_id && answer.delta_gamma_p_deg === undefined) answer = (await followJob(answer.job_id).promise).result;
       showCheck(result, traj, answer);
     } catch (err) {
-      result.replaceChildren();
+      fill(result);
       showErrors(form, err);
     }
   });
@@ -274,7 +296,7 @@ function showCheck(result, traj, answer) {
   const older = answer.older_method ?? answer.dispersion_angle;
   const rows = [["this setting", checks]];
   if (older) rows.push(["older method (dispersion angles)", older]);
-  result.replaceChildren(h("table", { class: "data", id: "check-table" },
+  fill(result, h("table", { class: "data", id: "check-table" },
     h("thead", {}, h("tr", {}, ["", "Elevation (deg)", "Azimuth (deg true)", "Δγp at t_e (deg)", "ΔA at t_e (deg)", "Warnings"].map((x) => h("th", {}, x)))),
     h("tbody", {}, rows.map(([label, c]) => h("tr", {}, h("th", {}, label), h("td", { class: "num" }, num(c.launcher_elevation_deg, 2)),
       h("td", { class: "num" }, num(c.launcher_azimuth_deg, 2)), h("td", { class: "num" }, num(c.delta_gamma_p_deg, 3)),
@@ -291,6 +313,6 @@ function showCheck(result, traj, answer) {
         { title: "Ground track", x: "east (km)", y: "north (km)" });
     }
   } else {
-    traj.side.replaceChildren(h("p", { class: "muted" }, "The service returned no trajectory for this check."));
+    fill(traj.side, h("p", { class: "muted" }, "The service returned no trajectory for this check."));
   }
 }

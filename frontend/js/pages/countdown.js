@@ -4,7 +4,7 @@
 
 import { ApiError, api, get } from "../api.js";
 import { compensationChart, purge, weightingChart } from "../charts.js";
-import { banner, clearErrors, field, h, num, pick, put, showErrors, when } from "../dom.js";
+import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
 import { LayerGrid } from "../grid.js";
 import { followJob } from "../jobs.js";
 import { can, session } from "../session.js";
@@ -67,8 +67,8 @@ export async function render(main) {
   renderSoundingBox(els);
 
   state.vehicles = listOf(await get("/api/vehicles"), "vehicles");
-  els.vehicle.replaceChildren(...state.vehicles.map((v) => h("option", { value: v.name },
-    `${v.name} (v${pick(v, "version", "latest_version") ?? "?"})`)));
+  fill(els.vehicle, ...state.vehicles.map((v) => h("option", { value: v.name },
+    `${v.name} (v${v.version})`)));
   if (!state.vehicles.length) {
     els.tableInfo.textContent = "No vehicles stored yet.";
     return () => {};
@@ -99,15 +99,15 @@ async function loadTables(els) {
     state.tables = listOf(await get("/api/tables", { vehicle }), "tables");
   } catch (err) {
     state.tables = [];
-    els.tableInfo.replaceChildren(h("span", { class: "tag bad" }, "Tables unavailable"), ` ${err.message}`);
+    fill(els.tableInfo, h("span", { class: "tag bad" }, "Tables unavailable"), ` ${err.message}`);
     return;
   }
-  els.table.replaceChildren(...state.tables.map((t) => h("option", { value: t.id },
-    `#${t.id} ${t.mode} · v${pick(t, "vehicle_version", "version") ?? "?"}${t.stale ? " · STALE" : ""} · ${when(t.created_at)}`)));
+  fill(els.table, ...state.tables.map((t) => h("option", { value: t.id },
+    `#${t.id} ${t.mode} · v${t.vehicle_version}${t.stale ? " · STALE" : ""} · ${when(t.created_at)}`)));
   if (!state.tables.length) {
     els.table.append(h("option", { value: "" }, "no table for this vehicle"));
     state.table = null;
-    els.tableInfo.replaceChildren(h("span", { class: "tag warn" }, "No table"),
+    fill(els.tableInfo, h("span", { class: "tag warn" }, "No table"),
       " Build one on the Analysis page (engineer).");
     renderGrid(els);
     return;
@@ -123,9 +123,9 @@ async function loadTable(els) {
   const t = state.table;
   const data = t.data ?? t.table ?? {};
   const nominal = data.nominal ?? {};
-  els.tableInfo.replaceChildren(
+  fill(els.tableInfo, 
     t.stale ? h("span", { class: "tag bad", id: "stale-tag" }, "STALE TABLE") : h("span", { class: "tag" }, "current"),
-    ` ${data.mode ?? t.mode} mode, built for ${pick(t, "vehicle") ?? ""} version ${pick(t, "vehicle_version", "version") ?? "?"};`,
+    ` ${t.mode} mode, built for ${t.vehicle} version ${t.vehicle_version};`,
     ` nominal elevation ${num(nominal.elevation_deg, 1)} deg, firing azimuth ${num(nominal.azimuth_deg, 1)} deg,`,
     ` t_e ${num(nominal.t_e_s, 1)} s.`,
     t.stale ? h("strong", {}, " The vehicle has a newer version than this table was built for.") : null);
@@ -147,17 +147,17 @@ function renderGrid(els, { keepValues = false } = {}) {
     weight: l.weight }));
   if (!layers.length) {
     state.grid = null;
-    els.gridBox.replaceChildren(h("p", { class: "muted" }, "The table defines no wind layers."));
+    fill(els.gridBox, h("p", { class: "muted" }, "The table defines no wind layers."));
     return;
   }
   state.grid = new LayerGrid(layers, { speedUnit: state.unit, heightUnit });
-  els.gridBox.replaceChildren(state.grid.element);
+  fill(els.gridBox, state.grid.element);
   if (before) state.grid.fill(before.map((v) => [v.speed, v.from]));
 }
 
 function renderSoundingBox(els) {
   if (!can("upload_sounding")) {
-    els.soundingBox.replaceChildren(h("p", { class: "muted" }, "Your role may not upload soundings."));
+    fill(els.soundingBox, h("p", { class: "muted" }, "Your role may not upload soundings."));
     return;
   }
   const file = h("input", { type: "file", id: "sounding-file" });
@@ -187,13 +187,13 @@ function renderSoundingBox(els) {
       renderSoundingInfo(info);
     } catch (err) {
       state.sounding = null;
-      info.replaceChildren();
+      fill(info);
       showErrors(els.soundingBox, err);
     } finally {
       upload.disabled = false;
     }
   });
-  els.soundingBox.replaceChildren(
+  fill(els.soundingBox, 
     h("div", { class: "row" },
       field("Sounding file", file, { name: "file", hint: "Wyoming text or CSV, IGRA2, SHARPpy, generic CSV" }),
       field("Launcher elevation", elevation, { name: "launcher_elevation_m", unit: "m above MSL",
@@ -209,7 +209,7 @@ function renderSoundingInfo(info) {
   const s = state.sounding;
   const p = s.profile ?? {};
   const warnings = s.warnings ?? [];
-  info.replaceChildren(
+  fill(info, 
     h("p", { id: "sounding-summary" }, h("strong", {}, `Sounding #${s.id}`),
       ` ${s.filename} · ${s.format} · ${p.station ?? "station not stated"} ${p.time ?? ""}`,
       ` · ${p.wind_level_count ?? "?"} wind levels of ${p.level_count ?? "?"}`,
@@ -228,14 +228,15 @@ function warningText(w) {
 
 // -- computing -----------------------------------------------------------------------------
 function requestBody(els) {
-  const body = { table_id: Number(state.table?.id), units: state.unit, direct: els.direct.checked };
-  if (session.name) body.operator = session.name;
+  const body = { table_id: Number(state.table?.id), direct: els.direct.checked };
   if (state.source === "sounding") {
     body.sounding_id = state.sounding?.id ?? null;
     return body;
   }
-  // values go as typed: what is not a number is refused by the service, by field
-  body.layers = state.grid.values().map((v, i) => ({ layer: i + 1, speed: asNumber(v.speed), from_deg: asNumber(v.from) }));
+  // the speed goes in the unit the operator typed (speed_ft_s, speed_m_s or speed_kt); values go
+  // as typed: what is not a number is refused by the service, at its field
+  const key = `speed_${suffix(state.unit)}`;
+  body.layers = state.grid.values().map((v, i) => ({ layer: i + 1, [key]: asNumber(v.speed), from_deg: asNumber(v.from) }));
   return body;
 }
 
@@ -247,7 +248,6 @@ function asNumber(text) {
 
 async function compute(els) {
   clearErrors(els.form);
-  clearErrors(els.soundingBox);
   banner("");
   if (!state.table) {
     showErrors(els.form, { problems: [{ field: "", message: "Choose a table first." }] }, { box: els.formErrors });
@@ -258,18 +258,21 @@ async function compute(els) {
     return;
   }
   els.compute.disabled = true;
-  els.answer.classList.add("busy");
   renderAnswer(els, "Computing…");
   try {
-    let result = await api("POST", "/api/compensations", { json: requestBody(els) });
-    if (result?.job_id && !result.launcher_elevation_deg && !result.table_setting) {
-      const job = await followJob(result.job_id, (j) => renderAnswer(els, `Direct solve: ${Math.round((j.progress ?? 0) * 100)} % ${j.message ?? ""}`)).promise;
-      result = job.result;
-    }
-    state.result = result;
+    state.result = await api("POST", "/api/compensations", { json: requestBody(els) });
     renderAnswer(els);
+    const direct = state.result.outputs?.direct;
+    if (direct?.job_id && !["succeeded", "failed", "cancelled"].includes(direct.status)) {
+      // the direct solve outlasted the request: follow its job and show it when it lands
+      renderAnswer(els, "The direct solve is still running…");
+      const job = await followJob(direct.job_id, (j) => renderAnswer(els,
+        `Direct solve: ${Math.round((j.progress ?? 0) * 100)} % ${j.message ?? ""}`)).promise;
+      state.result.outputs.direct = { ...direct, status: job.status, solution: job.result, late: true };
+      renderAnswer(els);
+    }
   } catch (err) {
-    state.result = null;
+    if (!state.result || err.status) state.result = null;
     renderAnswer(els);
     const root = state.source === "sounding" ? els.soundingBox : els.form;
     const placed = showErrors(root, err instanceof ApiError ? err : { message: err.message },
@@ -277,17 +280,13 @@ async function compute(els) {
     if (!placed && !(err.problems?.length)) banner(err.message);
   } finally {
     els.compute.disabled = false;
-    els.answer.classList.remove("busy");
   }
 }
 
 // -- showing the answer ----------------------------------------------------------------------
-function speedKey(obj, stem) {
-  return pick(obj, `${stem}_${suffix(state.unit)}`);
-}
-
-function setting(result) {
-  return result?.table_setting ?? result?.setting ?? result;
+// The service answers in SI (m/s); speeds are shown in the operator's unit.
+function inUnit(valueMS) {
+  return valueMS === undefined || valueMS === null ? undefined : speedIn(valueMS, state.unit);
 }
 
 function readout(id, label, value, unit, sub) {
@@ -299,61 +298,65 @@ function readout(id, label, value, unit, sub) {
 
 function renderAnswer(els, pending) {
   const r = state.result;
-  const s = setting(r);
-  const weighted = r?.weighted_wind ?? r;
-  const speed = weighted ? speedKey(weighted, "weighted_wind_speed") : undefined;
+  const out = r?.outputs;
+  const s = out?.setting;
+  const weighted = out?.weighted_wind;
   const children = [
     h("h2", {}, "Launcher setting"),
     h("div", { class: "answer" },
-      readout("weighted-wind", "Weighted wind", num(speed, 1), state.unit,
-        weighted?.weighted_wind_from_deg !== undefined ? `from ${num(weighted.weighted_wind_from_deg, 0)} deg true` : "from – deg"),
+      readout("weighted-wind", "Weighted wind", num(inUnit(weighted?.weighted_wind_speed_m_s), 1), state.unit,
+        `from ${num(weighted?.weighted_wind_from_deg, 0)} deg true`),
       readout("elevation", "Elevation", num(s?.launcher_elevation_deg, 2), "deg"),
-      readout("azimuth", "Azimuth", num(s?.launcher_azimuth_deg, 2), "deg true",
-        s?.azimuth_offset_deg !== undefined ? `offset ${num(s.azimuth_offset_deg, 2)} deg from the firing azimuth` : null)),
+      readout("azimuth", "Azimuth (true)", num(s?.launcher_azimuth_deg, 2), "deg",
+        s ? `offset ${num(s.azimuth_offset_deg, 2)} deg from the firing azimuth ${num(out.firing_azimuth_deg, 1)} deg` : "from true north")),
   ];
   if (pending) children.push(h("p", { class: "muted", id: "answer-status" }, pending));
-  children.push(flagList(r));
-  if (r) children.push(directComparison(r));
+  children.push(flagList(out));
+  if (out) children.push(directComparison(out));
   if (r) {
     children.push(h("div", { class: "row", style: "margin-top:0.75rem" },
       h("button", { type: "button", id: "print-card", onclick: () => window.print() }, "Print launch card"),
-      pick(r, "id", "compensation_id") !== undefined
-        ? h("span", { class: "muted", id: "logged" }, `Logged as entry #${pick(r, "id", "compensation_id")} at ${when(pick(r, "created_at"))}.`)
-        : null));
+      h("span", { class: "muted", id: "logged" }, `Logged as entry #${r.id} at ${when(r.created_at)} by ${r.created_by}.`)));
   }
-  els.answer.replaceChildren(...children);
+  fill(els.answer, ...children);
   renderLaunchCard(els);
   drawCharts(els);
 }
 
-function flagList(r) {
+// what the operator must not miss, in words
+const FLAG_WORDS = {
+  wind_above_table: "OUTSIDE THE TABLE",
+  elevation_outside_limits: "ELEVATION OUTSIDE THE LAUNCHER LIMITS",
+  azimuth_outside_limits: "AZIMUTH OUTSIDE THE LAUNCHER LIMITS",
+  near_unsolved_point: "NEAR AN UNSOLVED TABLE POINT",
+  stale_table: "STALE TABLE",
+  direct_not_finished: "DIRECT SOLVE NOT FINISHED",
+  direct_not_converged: "DIRECT SOLVE NOT CONVERGED",
+};
+
+function flagList(out) {
   const items = [];
-  if (state.table?.stale) items.push(["bad", "STALE TABLE: the vehicle has a newer version"]);
-  const s = setting(r);
-  const flags = s?.flags ?? [];
-  const messages = s?.flag_messages ?? [];
-  flags.forEach((flag, i) => {
-    const text = messages[i] || flag.replaceAll("_", " ");
-    items.push(["bad", `${flag === "wind_above_table" ? "OUTSIDE THE TABLE" : flag.includes("limits") ? "OUTSIDE LAUNCHER LIMITS" : flag.toUpperCase().replaceAll("_", " ")}: ${text}`]);
-  });
-  for (const flag of [...(r?.weighted_wind?.flags ?? (r?.weighted_wind ? [] : r?.weighting_flags ?? [])), ...(r?.flags_extra ?? [])]) {
-    items.push(["warn", typeof flag === "string" ? flag : flag.message]);
+  const flags = out?.flags ?? (state.table?.stale ? ["stale_table"] : []);
+  for (const flag of flags) items.push(["bad", FLAG_WORDS[flag] ?? flag.toUpperCase().replaceAll("_", " ")]);
+  const soundingWarnings = new Set(state.source === "sounding" ? state.sounding?.warnings ?? [] : []);
+  for (const w of out?.warnings ?? []) {
+    items.push(["warn", soundingWarnings.has(w) ? `SOUNDING: ${w}` : w]);
   }
-  for (const w of r?.sounding_warnings ?? (state.source === "sounding" ? state.sounding?.warnings ?? [] : [])) {
-    items.push(["warn", `SOUNDING: ${warningText(w)}`]);
-  }
-  if (r && !items.length) items.push(["ok", "No flags: inside the table and the launcher's limits"]);
+  if (out && !items.length) items.push(["ok", "No flags: inside the table and the launcher's limits"]);
   return h("ul", { class: "flags", id: "flags" }, items.map(([kind, text]) => h("li", { class: `flag ${kind}` }, text)));
 }
 
-function directComparison(r) {
-  const direct = r.direct ?? r.direct_solve;
+function directComparison(out) {
+  const direct = out.direct;
   if (!direct) return h("p", { class: "muted", id: "direct" }, "No direct solve for this computation.");
-  const s = setting(r);
-  const diff = r.difference ?? direct.difference ?? {};
+  const s = out.setting;
+  const solution = direct.solution;
+  if (direct.status !== "succeeded" || !solution) {
+    return h("p", { class: "flag warn", id: "direct" }, `Direct solve ${direct.status}${direct.error ? `: ${direct.error}` : ""}.`);
+  }
   const rows = [
-    ["Elevation (deg)", s.launcher_elevation_deg, direct.launcher_elevation_deg, pick(diff, "elevation_deg", "launcher_elevation_deg")],
-    ["Azimuth (deg true)", s.launcher_azimuth_deg, direct.launcher_azimuth_deg, pick(diff, "azimuth_deg", "launcher_azimuth_deg")],
+    ["Elevation (deg)", s.launcher_elevation_deg, solution.launcher_elevation_deg, direct.difference_elevation_deg],
+    ["Azimuth (deg true)", s.launcher_azimuth_deg, solution.launcher_azimuth_deg, direct.difference_azimuth_deg],
   ];
   return h("div", { id: "direct" },
     h("h3", {}, "Table answer and direct solve against the measured wind"),
@@ -362,63 +365,73 @@ function directComparison(r) {
         h("th", { class: "num" }, "direct − table"))),
       h("tbody", {}, rows.map(([label, a, b, d]) => h("tr", {}, h("th", {}, label), h("td", { class: "num" }, num(a, 2)),
         h("td", { class: "num" }, num(b, 2)), h("td", { class: "num diff" }, num(d, 2)))))),
-    direct.converged === false || direct.status && direct.status !== "ok"
-      ? h("p", { class: "flag bad" }, `Direct solve did not converge: ${direct.message ?? direct.status}`)
-      : h("p", { class: "muted" }, `${direct.iterations !== undefined ? `${direct.iterations} Newton iterations; ` : ""}` +
-        `${direct.residual_gamma_p_deg !== undefined ? `residuals ${num(direct.residual_gamma_p_deg, 3)} deg in pitch, ${num(direct.residual_azimuth_deg, 3)} deg in azimuth` : ""}`));
+    solution.converged
+      ? h("p", { class: "muted" }, `Converged in ${solution.iterations} Newton iterations (${solution.trajectories} trajectories); ` +
+        `residuals at t_e ${num(solution.residual_gamma_p_deg, 3)} deg in pitch, ${num(solution.residual_azimuth_deg, 3)} deg in azimuth.` +
+        (direct.late ? " (finished after the request: the difference is not part of the log entry)" : ""))
+      : h("p", { class: "flag bad" }, `The direct solve did not converge after ${solution.iterations} iterations.`),
+    (solution.flags ?? []).length ? h("ul", { class: "warnings" }, solution.flags.map((f) => h("li", {}, f))) : null);
 }
 
 function drawCharts(els) {
-  const data = state.table?.data ?? state.table?.table;
+  const data = state.table?.data;
+  const out = state.result?.outputs;
   if (data?.rows) {
     const curves = data.rows.map((row, i) => ({
       label: `${num(speedIn(data.speeds_m_s[i], state.unit), 0)} ${state.unit}`,
       direction_deg: row.relative_direction_deg, elevation_deg: row.elevation_deg, azimuth_deg: row.azimuth_offset_deg,
     }));
-    const s = setting(state.result);
-    const point = s?.relative_wind_direction_deg !== undefined
-      ? { direction_deg: s.relative_wind_direction_deg, elevation_deg: s.launcher_elevation_deg,
-        azimuth_deg: s.azimuth_offset_deg, label: "this wind" }
-      : null;
+    const s = out?.setting;
+    const point = s ? { direction_deg: s.relative_wind_direction_deg, elevation_deg: s.launcher_elevation_deg,
+      azimuth_deg: s.azimuth_offset_deg, label: "this wind" } : null;
     compensationChart(els.fig12, curves, point, {
-      title: "Compensation table (Figure 12): setting against the wind direction relative to the firing azimuth",
+      title: "Compensation table (Figure 12), operating point marked",
       xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)",
       y2Title: "azimuth offset α − Λ (deg)",
     });
   }
-  const layers = state.result?.weighted_wind?.layers ?? state.result?.layers;
+  const layers = out?.weighted_wind?.layers;
   if (layers?.length) {
     const heightUnit = heightUnitFor(state.unit);
+    const levels = state.source === "sounding" && state.result?.sounding_id === state.sounding?.id
+      ? (state.sounding?.profile?.levels ?? []).filter((l) => l.speed_m_s !== null && l.altitude_m > 0
+        && l.altitude_m <= 1.2 * layers[layers.length - 1].top_m) : [];
     weightingChart(els.weighting, layers.map((l) => ({
-      bottom: l[`bottom_${heightUnit}`], top: l[`top_${heightUnit}`], speed: speedKey(l, "speed"), from_deg: l.from_deg,
-      equivalent_speed: speedKey(l, "surface_equivalent"),
-      contribution_east: speedKey(l, "contribution_east"), contribution_north: speedKey(l, "contribution_north"),
-    })), { heightUnit, speedUnit: state.unit });
+      bottom: heightIn(l.bottom_m, heightUnit), top: heightIn(l.top_m, heightUnit), speed: inUnit(l.speed_m_s), from_deg: l.from_deg,
+      equivalent_speed: inUnit(l.surface_equivalent_m_s),
+      contribution_east: inUnit(l.contribution_east_m_s), contribution_north: inUnit(l.contribution_north_m_s),
+    })), { heightUnit, speedUnit: state.unit,
+      profile: levels.length ? { altitude: levels.map((l) => heightIn(l.altitude_m, heightUnit)), speed: levels.map((l) => inUnit(l.speed_m_s)) } : null });
   } else {
     purge(els.weighting);
-    els.weighting.replaceChildren(h("p", { class: "muted" }, "The wind-weighting chart appears after a computation."));
+    fill(els.weighting, h("p", { class: "muted" }, "The wind-weighting chart appears after a computation."));
   }
 }
 
 function renderLaunchCard(els) {
   const r = state.result;
-  if (!r) { els.card.replaceChildren(); return; }
-  const s = setting(r);
-  const weighted = r.weighted_wind ?? r;
+  if (!r) { fill(els.card); return; }
+  const out = r.outputs;
+  const s = out.setting;
+  const weighted = out.weighted_wind;
   const t = state.table;
+  const wind = r.sounding_id
+    ? `sounding #${r.sounding_id}${state.sounding?.id === r.sounding_id ? ` (${state.sounding.filename}, ${state.sounding.format})` : ""}`
+    : `${r.inputs.layers?.length ?? 0} layer winds typed by the operator`;
   const rows = [
-    ["Vehicle", `${pick(t, "vehicle") ?? els.vehicle.value} version ${pick(t, "vehicle_version", "version") ?? "?"}`],
-    ["Table", `#${t.id} (${t.mode ?? t.data?.mode} mode)${t.stale ? " STALE" : ""}`],
-    ["Wind", state.source === "sounding" ? `sounding #${state.sounding?.id} ${state.sounding?.filename ?? ""}` : "layer winds typed by the operator"],
-    ["Weighted wind", `${num(speedKey(weighted, "weighted_wind_speed"), 1)} ${state.unit} from ${num(weighted.weighted_wind_from_deg, 0)} deg true`],
+    ["Vehicle", `${out.vehicle.name} version ${out.vehicle.version}${out.stale_table ? ` (STALE: newest is ${out.vehicle.latest_version})` : ""}`],
+    ["Table", `#${r.table_id} (${t?.mode ?? ""} mode)`],
+    ["Wind", wind],
+    ["Weighted wind", `${num(inUnit(weighted.weighted_wind_speed_m_s), 1)} ${state.unit} from ${num(weighted.weighted_wind_from_deg, 0)} deg true`],
     ["Launcher elevation", `${num(s.launcher_elevation_deg, 2)} deg`],
-    ["Launcher azimuth", `${num(s.launcher_azimuth_deg, 2)} deg true`],
-    ["Flags", (s.flag_messages?.length ? s.flag_messages.join("; ") : "none") + (t.stale ? "; stale table" : "")],
-    ["Operator", pick(r, "created_by", "operator") ?? session.name],
-    ["Time", when(pick(r, "created_at")) !== "–" ? when(pick(r, "created_at")) : when(new Date().toISOString())],
-    ["Log entry", pick(r, "id", "compensation_id") !== undefined ? `#${pick(r, "id", "compensation_id")}` : "–"],
+    ["Launcher azimuth", `${num(s.launcher_azimuth_deg, 2)} deg true (firing azimuth ${num(out.firing_azimuth_deg, 1)} deg)`],
+    ["Direct solve", out.direct?.solution ? `${num(out.direct.solution.launcher_elevation_deg, 2)} deg / ${num(out.direct.solution.launcher_azimuth_deg, 2)} deg` : "–"],
+    ["Flags", out.flags.length ? out.flags.map((f) => FLAG_WORDS[f] ?? f).join("; ") : "none"],
+    ["Operator", r.created_by],
+    ["Time", when(r.created_at)],
+    ["Log entry", `#${r.id}`],
   ];
-  els.card.replaceChildren(h("h1", {}, "Launch card"),
-    h("p", { class: "big" }, `EL ${num(s.launcher_elevation_deg, 2)} deg   AZ ${num(s.launcher_azimuth_deg, 2)} deg`),
+  fill(els.card, h("h1", {}, "Launch card"),
+    h("p", { class: "big" }, `EL ${num(s.launcher_elevation_deg, 2)} deg   AZ ${num(s.launcher_azimuth_deg, 2)} deg true`),
     h("table", {}, h("tbody", {}, rows.map(([k, v]) => h("tr", {}, h("th", {}, k), h("td", {}, v))))));
 }

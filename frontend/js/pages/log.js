@@ -1,66 +1,60 @@
 // The launch log: every computation of a weighted wind and a setting, newest first, searchable.
-// The search goes to the service (q=...); the page shows what it returns.
 
 import { get } from "../api.js";
-import { field, h, num, put, when } from "../dom.js";
-import { listOf } from "../units.js";
+import { field, fill, h, num, put, when } from "../dom.js";
+import { SPEED_UNITS, listOf, speedIn } from "../units.js";
 
 export async function render(main) {
   const search = h("input", { type: "search", id: "log-search", size: 40,
     placeholder: "operator, vehicle, table, sounding, flag…" });
+  const unit = h("select", { id: "log-units" }, SPEED_UNITS.map((u) => h("option", { value: u }, u)));
   const count = h("span", { class: "muted", id: "log-count" });
   const body = h("tbody", {});
-  const table = h("table", { class: "data", id: "log-table" },
-    h("thead", {}, h("tr", {}, ["#", "Time (UTC)", "Operator", "Vehicle", "Table", "Wind source", "Weighted wind",
-      "Elevation (deg)", "Azimuth (deg true)", "Direct − table (deg)", "Flags"].map((t) => h("th", {}, t)))),
-    body);
+  const head = h("thead", {});
+  const table = h("table", { class: "data", id: "log-table" }, head, body);
   put(main, h("h1", {}, "Launch log"),
     h("section", { class: "panel" },
-      h("form", { class: "row", id: "log-form", onsubmit: (e) => { e.preventDefault(); load(); } },
-        field("Search", search, { name: "q", hint: "matches any text of an entry" }),
-        h("button", { type: "submit", class: "primary" }, "Search"), count),
+      h("form", { class: "row", id: "log-form", onsubmit: (e) => { e.preventDefault(); show(); } },
+        field("Search", search, { name: "q", hint: "every word must appear in the entry" }),
+        field("Speeds in", unit, { name: "units" }), count),
       h("div", { style: "overflow-x:auto; margin-top:0.75rem" }, table)));
 
-  let timer = null;
-  search.addEventListener("input", () => { clearTimeout(timer); timer = setTimeout(load, 250); });
-
-  async function load() {
-    const q = search.value.trim();
-    const entries = listOf(await get("/api/compensations", { q, limit: 200 }), "compensations");
-    body.replaceChildren(...entries.map(row));
-    count.textContent = `${entries.length} entr${entries.length === 1 ? "y" : "ies"}${q ? ` matching “${q}”` : ""}`;
-    main.dataset.loaded = String(Date.now());
+  // The service lists the newest entries; the search narrows what it returned, word by word,
+  // over the text of each entry as shown.
+  const entries = listOf(await get("/api/compensations", { limit: 500 }), "compensations");
+  function show() {
+    const words = search.value.trim().toLowerCase().split(/\s+/).filter(Boolean);
+    fill(head, h("tr", {}, ["#", "Time (UTC)", "Operator", "Vehicle", "Table", "Wind source", `Weighted wind (${unit.value})`,
+      "Elevation (deg)", "Azimuth (deg true)", "Direct − table (deg el / az)", "Flags"].map((t) => h("th", {}, t))));
+    const rows = entries.map((entry) => row(entry, unit.value))
+      .filter((tr) => words.every((w) => tr.textContent.toLowerCase().includes(w)));
+    fill(body, rows);
+    count.textContent = `${rows.length} of ${entries.length} entr${entries.length === 1 ? "y" : "ies"}` +
+      (words.length ? ` matching “${search.value.trim()}”` : "");
   }
-  await load();
-  return () => clearTimeout(timer);
+  search.addEventListener("input", show);
+  unit.addEventListener("change", show);
+  show();
 }
 
-function speedText(out) {
-  // the outputs carry their unit in the key: weighted_wind_speed_ft_s, _m_s or _kt
-  const key = Object.keys(out ?? {}).find((k) => k.startsWith("weighted_wind_speed_"));
-  if (!key) return "–";
-  const unit = key.slice("weighted_wind_speed_".length).replace("_", "/");
-  return `${num(out[key], 1)} ${unit} from ${num(out.weighted_wind_from_deg, 0)} deg`;
-}
-
-function row(entry) {
-  const out = entry.outputs ?? entry;
-  const inp = entry.inputs ?? {};
-  const weighted = out.weighted_wind ?? out;
-  const s = out.table_setting ?? out.setting ?? out;
-  const direct = out.direct ?? out.direct_solve;
-  const diff = out.difference ?? direct?.difference;
-  const flags = [...(s.flags ?? []), ...(weighted.flags ?? [])];
+function row(entry, unit) {
+  const out = entry.outputs ?? {};
+  const weighted = out.weighted_wind ?? {};
+  const s = out.setting ?? {};
+  const direct = out.direct;
+  const source = entry.sounding_id ? `sounding #${entry.sounding_id}` : `${entry.inputs?.layers?.length ?? 0} layer winds`;
   return h("tr", { dataset: { id: entry.id } },
     h("td", { class: "num" }, String(entry.id)),
     h("td", {}, when(entry.created_at)),
-    h("td", {}, entry.created_by ?? "–"),
-    h("td", {}, entry.vehicle ?? inp.vehicle ?? "–", entry.vehicle_version ?? inp.vehicle_version ? ` v${entry.vehicle_version ?? inp.vehicle_version}` : ""),
+    h("td", {}, entry.created_by),
+    h("td", {}, out.vehicle ? `${out.vehicle.name} v${out.vehicle.version}` : "–"),
     h("td", {}, entry.table_id ? `#${entry.table_id}` : "–"),
-    h("td", {}, entry.sounding_id ? `sounding #${entry.sounding_id}` : inp.layers ? `${inp.layers.length} layer winds` : "–"),
-    h("td", { class: "num" }, speedText(weighted)),
+    h("td", {}, source),
+    h("td", { class: "num" }, weighted.weighted_wind_speed_m_s === undefined ? "–"
+      : `${num(speedIn(weighted.weighted_wind_speed_m_s, unit), 1)} from ${num(weighted.weighted_wind_from_deg, 0)} deg`),
     h("td", { class: "num" }, num(s.launcher_elevation_deg, 2)),
     h("td", { class: "num" }, num(s.launcher_azimuth_deg, 2)),
-    h("td", { class: "num" }, diff ? `${num(diff.elevation_deg ?? diff.launcher_elevation_deg, 2)} / ${num(diff.azimuth_deg ?? diff.launcher_azimuth_deg, 2)}` : "–"),
-    h("td", {}, flags.length ? flags.map((f) => h("span", { class: "tag warn" }, String(f).replaceAll("_", " "))) : "none"));
+    h("td", { class: "num" }, direct?.difference_elevation_deg !== undefined
+      ? `${num(direct.difference_elevation_deg, 2)} / ${num(direct.difference_azimuth_deg, 2)}` : direct ? direct.status : "–"),
+    h("td", {}, (out.flags ?? []).length ? out.flags.map((f) => h("span", { class: "tag bad" }, f.replaceAll("_", " "), " ")) : "none"));
 }

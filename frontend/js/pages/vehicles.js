@@ -4,7 +4,7 @@
 
 import { ApiError, api, get } from "../api.js";
 import { lineChart } from "../charts.js";
-import { clearErrors, field, h, num, put, showErrors, when } from "../dom.js";
+import { clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
 import { buildForm, readForm } from "../jsonform.js";
 import { can } from "../session.js";
 import { listOf } from "../units.js";
@@ -122,7 +122,7 @@ function uploadPanel(current, definition) {
     errors, status, formBox);
   if (definition) {
     form = buildForm(definition);
-    formBox.replaceChildren(form, h("p", {}, h("button", { type: "button", class: "primary", id: "store-version",
+    fill(formBox, form, h("p", {}, h("button", { type: "button", class: "primary", id: "store-version",
       onclick: () => {
         const document = readForm(form);
         send(JSON.stringify(document), "application/json", document.name);
@@ -141,7 +141,7 @@ function uploadPanel(current, definition) {
       // shown as a form, so that the service's problems land at their fields
       try {
         form = buildForm(JSON.parse(text));
-        formBox.replaceChildren(form);
+        fill(formBox, form);
       } catch { /* not parseable here: the service says why */ }
     }
     await send(text, isJson ? "application/json" : "application/yaml", null);
@@ -149,19 +149,19 @@ function uploadPanel(current, definition) {
 
   async function send(body, type, name) {
     clearErrors(panel);
-    status.replaceChildren();
+    fill(status);
     // an edit says which version it was made on (the service answers 409 if the vehicle moved
     // on meanwhile); a renamed copy is a new vehicle
     const query = current ? `?base_version=${name === current.name ? current.latest_version : 0}` : "";
     try {
       const stored = await api("POST", `/api/vehicles${query}`, { raw: body, type });
-      status.replaceChildren(h("p", { class: "flag ok", id: "stored" },
+      fill(status, h("p", { class: "flag ok", id: "stored" },
         `Stored ${stored.name} version ${stored.version}.`, " ",
         h("a", { href: `#/vehicles/${encodeURIComponent(stored.name)}/${stored.version}` }, "view it")));
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
       const placed = showErrors(panel, err);
-      status.replaceChildren(h("p", { class: "flag bad", id: "not-stored" },
+      fill(status, h("p", { class: "flag bad", id: "not-stored" },
         `Not stored: ${err.problems.length || 1} problem(s)${placed ? ", marked at their fields" : ""}. Nothing was changed.`));
     }
   }

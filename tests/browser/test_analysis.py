@@ -1,0 +1,71 @@
+"""The Analysis page: a table built through the console with the job's progress shown, its charts."""
+
+from __future__ import annotations
+
+import pytest
+
+WATCH_PROGRESS = """() => {
+    window.seenProgress = [];
+    const bar = document.querySelector("#build-progress");
+    new MutationObserver(() => window.seenProgress.push(Number(bar.getAttribute("aria-valuenow"))))
+        .observe(bar, { attributes: true, attributeFilter: ["aria-valuenow"] });
+}"""
+
+
+def test_build_a_table_and_watch_the_progress_bar_reach_100(console) -> None:
+    page = console.page
+    console.sign_in("engineer")
+    console.open("analysis", "analysis")
+    # a small exact table: two design speeds, directions every 5 deg
+    page.select_option("#build-vehicle", "testrocket")
+    page.select_option("#build-mode", "exact")
+    page.fill("#build-speeds", "6, 12")
+    page.evaluate(WATCH_PROGRESS)
+    page.click("#build")
+    page.wait_for_selector("#build-done, #build-failed", timeout=120_000)
+    assert page.locator("#build-done").count() == 1, page.inner_text("#build-status")
+    seen = page.evaluate("window.seenProgress")
+    assert seen and seen[-1] == 100
+    assert seen == sorted(seen), f"progress went backwards: {seen}"
+    assert page.inner_text("#build-progress .pct") == "100 %"
+    assert page.get_attribute("#build-progress", "data-status") == "succeeded"
+    # the new table is shown: its Figure 12 and sensitivity curve from the service
+    table_id = int(page.inner_text("#build-done").split("#")[1].split()[0])
+    page.wait_for_selector(f"#table-summary h2:has-text('Table #{table_id}')")
+    page.wait_for_selector("#chart-analysis-table[data-drawn='true']")
+    page.wait_for_selector("#chart-sensitivity[data-drawn='true']")
+    page.wait_for_selector("#chart-residuals[data-drawn='true']")
+    with console.service.client("viewer") as client:
+        table = client.get(f"/api/tables/{table_id}").json()
+    assert table["mode"] == "exact"
+    assert table["data"]["speeds_m_s"] == pytest.approx([6.0, 12.0])
+    assert "exact mode" in page.inner_text("#table-summary")
+    console.shot("analysis-built-table")
+
+
+def test_bad_build_parameter_shows_at_its_field(console) -> None:
+    page = console.page
+    console.sign_in("engineer")
+    console.open("analysis", "analysis")
+    page.select_option("#build-mode", "exact")
+    page.fill("#build-step", "7.5")
+    page.click("#build")
+    page.wait_for_selector("#build-failed")
+    error = page.locator(".field:has(#build-step) .field-error")
+    assert error.count() == 1 and "5" in error.inner_text()
+    console.shot("analysis-bad-parameter")
+
+
+def test_the_note_mode_runs_are_plotted(console, paper_table_id: int) -> None:
+    """A paper-mode table carries the runs behind it; the page plots them (Figures 5 to 11)."""
+    page = console.page
+    console.sign_in("viewer")
+    console.open("analysis", "analysis")
+    # a viewer is not offered a build
+    assert page.locator("#build-form").count() == 0
+    page.wait_for_selector("#table-list")
+    page.click(f"#table-list tbody tr[data-id='{paper_table_id}']")
+    page.wait_for_selector(f"#table-summary h2:has-text('Table #{paper_table_id}')")
+    for chart in ("runs-head", "runs-elevation", "runs-psi-pitch", "runs-psi-yaw", "sensitivity"):
+        page.wait_for_selector(f"#chart-{chart}[data-drawn='true']", timeout=60_000)
+    console.shot("analysis-paper-table")

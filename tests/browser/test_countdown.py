@@ -1,0 +1,183 @@
+"""The Countdown page: layer winds typed like a spreadsheet, a sounding uploaded, the answer read.
+
+The expected setting is recomputed in the test with app.method from the stored table and the typed
+winds: the page must show what the service computed, in the operator's units."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from app.core.units import SPEED_UNITS
+from app.core.wind import LayerWinds
+from app.method import CompensationTable, weigh_layers
+
+# A made-up morning at the range: 20 layer winds (ft/s, deg from), weakening and veering with height.
+DAY_SPEED_FT_S = [24, 23, 22, 21, 21, 20, 19, 19, 18, 18, 17, 17, 16, 15, 15, 14, 13, 12, 12, 11]
+DAY_FROM_DEG = [285, 287, 289, 291, 293, 295, 297, 299, 300, 302, 304, 306, 308, 310, 312, 314, 316, 318,
+                320, 322]
+
+
+@pytest.fixture()
+def table_id(paper_table_id: int) -> int:
+    return paper_table_id
+
+
+def _choose_table(page: Any, table_id: int) -> None:
+    page.select_option("#vehicle", "testrocket")
+    page.wait_for_selector(f"#table option[value='{table_id}']", state="attached")
+    page.select_option("#table", str(table_id))
+    page.wait_for_selector("#chart-table[data-drawn='true']")
+    page.wait_for_selector("#layer-grid tbody tr >> nth=19")
+
+
+def _expected(service: Any, table_id: int, speed_m_s: list[float],
+              from_deg: list[float]) -> tuple[float, ...]:
+    with service.client("viewer") as client:
+        table = CompensationTable.from_dict(client.get(f"/api/tables/{table_id}").json()["data"])
+    winds = LayerWinds(np.asarray(speed_m_s, float), np.asarray(from_deg, float), layer=np.arange(1, 21))
+    assert table.layers is not None and table.design_shape is not None
+    weighted = weigh_layers(winds, table.layers, table.design_shape, table.sensitivity)
+    setting = table.lookup(weighted.speed_m_s, weighted.from_deg)
+    return weighted.speed_m_s, weighted.from_deg, setting.launcher_elevation_deg, setting.launcher_azimuth_deg
+
+
+def _readout(page: Any, which: str) -> float:
+    return float(page.inner_text(f"#{which} .v"))
+
+
+def test_type_the_layer_winds_of_a_day_and_read_the_setting(console, table_id: int) -> None:
+    page = console.page
+    console.sign_in("operator")
+    _choose_table(page, table_id)
+    console.shot("countdown-empty")
+    # Tab moves along the row and on to the next layer, as in a spreadsheet
+    page.click("[data-field='layers.0.speed']")
+    for speed, direction in zip(DAY_SPEED_FT_S, DAY_FROM_DEG, strict=True):
+        page.keyboard.type(str(speed))
+        page.keyboard.press("Tab")
+        page.keyboard.type(str(direction))
+        page.keyboard.press("Tab")
+    assert page.evaluate("document.activeElement.id") == "compute"
+    page.uncheck("#direct")
+    page.click("#compute")
+    page.wait_for_selector("#logged")
+    speed_m_s, from_deg, elevation, azimuth = _expected(
+        console.service, table_id, [v * SPEED_UNITS["ft/s"] for v in DAY_SPEED_FT_S], DAY_FROM_DEG)
+    assert _readout(page, "weighted-wind") == pytest.approx(speed_m_s / SPEED_UNITS["ft/s"], abs=0.051)
+    assert "ft/s" in page.inner_text("#weighted-wind")
+    assert f"from {round(from_deg) % 360} deg" in page.inner_text("#weighted-wind")
+    assert _readout(page, "elevation") == pytest.approx(elevation, abs=0.0051)
+    assert _readout(page, "azimuth") == pytest.approx(azimuth, abs=0.0051)
+    page.wait_for_selector("#chart-weighting[data-drawn='true']")
+    assert page.locator("#flags .flag").count() >= 1
+    # the computation is in the launch log, with the winds as typed, in ft/s
+    entry_id = int(re.search(r"entry #(\d+)", page.inner_text("#logged")).group(1))
+    with console.service.client("viewer") as client:
+        entry = client.get(f"/api/compensations/{entry_id}").json()
+    assert [layer["speed_ft_s"] for layer in entry["inputs"]["layers"]] == DAY_SPEED_FT_S
+    assert [layer["from_deg"] for layer in entry["inputs"]["layers"]] == DAY_FROM_DEG
+    assert entry["created_by"] == "operator-1"
+    card = page.inner_text("#launch-card")
+    assert "operator-1" in card and "testrocket version 1" in card and f"#{entry_id}" in card
+    console.shot("countdown-layers")
+    page.emulate_media(media="print")
+    console.shot("countdown-launch-card")
+    page.emulate_media(media="screen")
+
+
+def test_paste_a_block_and_enter_moves_down(console, table_id: int) -> None:
+    page = console.page
+    console.sign_in("operator")
+    _choose_table(page, table_id)
+    page.click("#units button[data-unit='kt']")
+    block = "\n".join(f"{v}\t{d}" for v, d in zip(range(10, 30), range(200, 240, 2), strict=True))
+    page.evaluate("""([selector, text]) => {
+        const cell = document.querySelector(selector);
+        const data = new DataTransfer();
+        data.setData("text/plain", text);
+        cell.dispatchEvent(new ClipboardEvent("paste",
+                                              { clipboardData: data, bubbles: true, cancelable: true }));
+    }""", ["[data-field='layers.0.speed']", block + "\n"])
+    assert page.input_value("[data-field='layers.0.speed']") == "10"
+    assert page.input_value("[data-field='layers.19.from_deg']") == "238"
+    # Enter goes down the column; correct layers 3 and 4 that way
+    page.click("[data-field='layers.2.speed']")
+    page.keyboard.type("15")
+    page.keyboard.press("Enter")
+    assert page.evaluate("document.activeElement.dataset.field") == "layers.3.speed"
+    page.keyboard.type("16")
+    page.check("#direct")
+    page.click("#compute")
+    page.wait_for_selector("#logged")
+    speeds_kt = [10, 11, 15, 16, *range(14, 30)]
+    speed_m_s, _, elevation, azimuth = _expected(
+        console.service, table_id, [v * SPEED_UNITS["kt"] for v in speeds_kt], list(range(200, 240, 2)))
+    assert "kt" in page.inner_text("#weighted-wind")
+    assert _readout(page, "weighted-wind") == pytest.approx(speed_m_s / SPEED_UNITS["kt"], abs=0.051)
+    assert _readout(page, "elevation") == pytest.approx(elevation, abs=0.0051)
+    assert _readout(page, "azimuth") == pytest.approx(azimuth, abs=0.0051)
+    # the direct solve against the same winds is shown beside the table's answer
+    page.wait_for_selector("#direct table")
+    cells = page.locator("#direct tbody tr").first.locator("td").all_inner_texts()
+    assert float(cells[0]) == pytest.approx(elevation, abs=0.0051)
+    assert float(cells[2]) == pytest.approx(float(cells[1]) - float(cells[0]), abs=0.011)
+    console.shot("countdown-paste-direct")
+
+
+def test_a_bad_entry_shows_its_message_at_the_field(console, table_id: int) -> None:
+    page = console.page
+    console.sign_in("operator")
+    _choose_table(page, table_id)
+    for k in range(20):
+        page.fill(f"[data-field='layers.{k}.speed']", "20")
+        page.fill(f"[data-field='layers.{k}.from_deg']", "270")
+    page.fill("[data-field='layers.6.from_deg']", "400")
+    page.fill("[data-field='layers.11.speed']", "fast")
+    page.uncheck("#direct")
+    page.click("#compute")
+    page.wait_for_selector(".field-error")
+    direction_cell = page.locator("td:has([data-field='layers.6.from_deg']) .field-error")
+    assert direction_cell.count() == 1 and "360" in direction_cell.inner_text()
+    speed_cell = page.locator("td:has([data-field='layers.11.speed']) .field-error")
+    assert speed_cell.count() == 1 and "number" in speed_cell.inner_text()
+    assert page.get_attribute("[data-field='layers.6.from_deg']", "aria-invalid") == "true"
+    assert page.locator("#logged").count() == 0
+    console.shot("countdown-bad-entry")
+
+
+def test_upload_a_sounding(console, table_id: int, reference_dir: Path) -> None:
+    page = console.page
+    console.sign_in("operator")
+    _choose_table(page, table_id)
+    page.click("#source button[data-source='sounding']")
+    sounding = reference_dir / "soundings" / "metpy_jan20_sounding_OUN_2013012012.txt"
+    page.set_input_files("#sounding-file", str(sounding))
+    page.fill("#launcher-elevation", "345")
+    page.click("#upload-sounding")
+    page.wait_for_selector("#sounding-summary")
+    summary = page.inner_text("#sounding-summary")
+    assert "wyoming" in summary.lower()
+    page.check("#direct")
+    page.click("#compute")
+    page.wait_for_selector("#logged")
+    page.wait_for_selector("#chart-weighting[data-drawn='true']")
+    entry_id = int(re.search(r"entry #(\d+)", page.inner_text("#logged")).group(1))
+    with console.service.client("viewer") as client:
+        entry = client.get(f"/api/compensations/{entry_id}").json()
+    outputs = entry["outputs"]
+    assert entry["sounding_id"] is not None
+    shown = _readout(page, "weighted-wind") * SPEED_UNITS["ft/s"]
+    assert shown == pytest.approx(outputs["weighted_wind"]["weighted_wind_speed_m_s"], abs=0.051 * 0.3048)
+    setting = outputs["setting"]
+    assert _readout(page, "elevation") == pytest.approx(setting["launcher_elevation_deg"], abs=0.0051)
+    assert _readout(page, "azimuth") == pytest.approx(setting["launcher_azimuth_deg"], abs=0.0051)
+    flags_text = page.inner_text("#flags")
+    for warning in outputs["warnings"]:
+        assert warning in flags_text
+    assert "sounding" in page.inner_text("#launch-card").lower()
+    console.shot("countdown-sounding")

@@ -1,0 +1,32 @@
+"""The launch log: every computation listed, searchable."""
+
+from __future__ import annotations
+
+
+def _compute(service, table_id: int, speed_ft_s: float, from_deg: float, role: str = "operator") -> int:
+    layers = [{"layer": k, "speed_ft_s": speed_ft_s, "from_deg": from_deg} for k in range(1, 21)]
+    with service.client(role) as client:
+        answer = client.post("/api/compensations", json={"table_id": table_id, "layers": layers})
+    assert answer.status_code == 201, answer.text
+    return int(answer.json()["id"])
+
+
+def test_launch_log_lists_and_searches(console, paper_table_id: int) -> None:
+    service = console.service
+    first = _compute(service, paper_table_id, 12.0, 90.0)
+    # a wind stronger than the table's strongest profile: flagged in the log
+    strong = _compute(service, paper_table_id, 80.0, 200.0, role="engineer")
+    page = console.page
+    console.sign_in("viewer")
+    console.open("log", "log")
+    page.wait_for_selector(f"#log-table tr[data-id='{strong}']")
+    assert page.locator(f"#log-table tr[data-id='{first}']").count() == 1
+    assert "wind above table" in page.inner_text(f"#log-table tr[data-id='{strong}']")
+    console.shot("launch-log")
+    page.fill("#log-search", "engineer-1 above")
+    page.wait_for_function(f"!document.querySelector(\"#log-table tr[data-id='{first}']\")")
+    assert page.locator(f"#log-table tr[data-id='{strong}']").count() == 1
+    assert "matching" in page.inner_text("#log-count")
+    page.select_option("#log-units", "m/s")
+    assert "m/s" in page.inner_text("#log-table thead")
+    console.shot("launch-log-search")
