@@ -37,3 +37,27 @@ def test_about_55_percent_of_the_sensitivity_lies_below_1000_ft(shotput_sensitiv
 
 def test_nominal_gamma_p_at_t_e_is_near_67_3_deg(shotput_sensitivity) -> None:
     assert shotput_sensitivity.nominal.gamma_p_te_deg == pytest.approx(67.3, abs=1.5)
+
+
+def test_the_exact_shotput_table_flies_back_to_its_target() -> None:
+    if not (vehicles_dir() / "shotput.yaml").is_file():
+        pytest.skip("vehicles/shotput.yaml is not there yet (being reconstructed)")
+    import numpy as np
+
+    from app.catalog import load_vehicle
+    from app.method import build_exact_table, check_setting
+    from app.method.table import STATUS_OK
+
+    v = load_vehicle("shotput")
+    table = build_exact_table(v)
+    lam = table.nominal.azimuth_deg
+    cases = [(float(s), float(np.mod(lam - rel, 360.0)))
+             for s, row in zip(table.speeds_m_s, table.rows, strict=True)
+             for rel in row.relative_direction_deg[row.status == STATUS_OK]]
+    assert len(cases) >= 4 * 72
+    settings = [table.lookup(s, th) for s, th in cases]
+    winds = [v.design_wind(s, th, table.design_shape.cut_altitude_m) for s, th in cases]
+    r = check_setting(v, np.array([x.launcher_elevation_deg for x in settings]),
+                      np.array([x.launcher_azimuth_deg for x in settings]), winds, table.nominal)
+    assert np.max(np.abs(r.delta_gamma_p_deg)) <= 0.05
+    assert np.max(np.abs(r.delta_azimuth_deg)) <= 0.05
