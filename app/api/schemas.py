@@ -214,3 +214,28 @@ class CompensationPublic(BaseModel):
     inputs: dict[str, Any]
     outputs: dict[str, Any] = Field(description="weighted_wind, setting, direct (or null), flags, "
                                                 "stale_table, vehicle")
+
+
+# -- checks ------------------------------------------------------------------------------------
+class CheckCreate(BaseModel):
+    """Fly one launcher setting through a design wind or a stored sounding (METHOD 9); the older
+    dispersion-angle answer is flown through the same wind beside it."""
+
+    model_config = ConfigDict(extra="forbid")
+    vehicle: str
+    version: int | None = Field(None, ge=1, description="default: the newest")
+    elevation_deg: float = Field(ge=0, le=90)
+    azimuth_deg: float = Field(ge=0, lt=360)
+    firing_azimuth_deg: float | None = Field(None, ge=0, lt=360, description="the desired azimuth "
+                                             "Lambda the errors are measured against (default: the "
+                                             "vehicle's nominal azimuth)")
+    wind_speed: float | None = Field(None, ge=0, description="design wind surface speed, in `units`")
+    units: Literal["m/s", "ft/s", "kt"] = "m/s"
+    wind_from_deg: float | None = Field(None, ge=0, le=360)
+    sounding_id: int | None = None
+    older_method: bool = True
+
+
+class CheckAccepted(JobAccepted):
+    result: dict[str, Any] | None = Field(None, description="the job's result once it has finished: "
+                                          "check, older_method and nominal")

@@ -5,7 +5,8 @@ job's progress and cancel callbacks, store or return the result. Each task is a 
     table        build a compensation table (paper or exact) for a vehicle version; stores it
     sensitivity  the gust runs, S(h), h_e, t_e and the layers of a vehicle version
     direct       the direct solve against one wind profile
-    checks       fly launcher settings through winds and report the errors at t_e
+    checks       fly launcher settings through winds and report the errors at t_e (and the
+                 older method's); check: one of them, for the console
 """
 
 from __future__ import annotations
@@ -24,10 +25,12 @@ from app.method import (
     analyse_vehicle,
     build_exact_table,
     build_paper_table,
+    check_older_method,
     check_setting,
     direct_solve,
     read_runs_csv,
 )
+from app.method.analysis import vehicle_nominal
 
 
 def load_vehicle_version(context: JobContext, vehicle_version_id: int) -> Vehicle:
@@ -88,15 +91,38 @@ def direct_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
     return solution.to_dict()
 
 
+def _winds(vehicle: Vehicle, specs: list[dict[str, Any]]) -> list[WindProfile]:
+    """Job wind specs: a profile dict, or {"design_speed_m_s", "from_deg"} for the vehicle's design
+    profile of that surface speed (cut where the vehicle's design profile is cut)."""
+    return [vehicle.design_wind(float(w["design_speed_m_s"]), float(w["from_deg"]))
+            if "design_speed_m_s" in w else profile_from_dict(w) for w in specs]
+
+
 def checks_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
+    """n settings through n winds (METHOD 9), and the older method through the same winds."""
     vehicle = load_vehicle_version(context, params["vehicle_version_id"])
-    winds = [profile_from_dict(w) for w in params["winds"]]
-    context.progress(0.0, f"flying {len(winds)} checks")
+    winds = _winds(vehicle, params["winds"])
+    context.progress(0.0, "the nominal flight")
+    nominal = vehicle_nominal(vehicle, t_e_s=params.get("t_e_s"),
+                              firing_azimuth_deg=params.get("firing_azimuth_deg"))
+    context.progress(0.3, f"flying {len(winds)} checks")
     result = check_setting(vehicle, np.asarray(params["elevation_deg"], float),
-                           np.asarray(params["azimuth_deg"], float), winds,
-                           Nominal.from_dict(params["nominal"]))
-    return {"checks": [result.record(i) for i in range(len(winds))]}
+                           np.asarray(params["azimuth_deg"], float), winds, nominal)
+    out: dict[str, Any] = {"nominal": nominal.to_dict(),
+                           "checks": [result.record(i) for i in range(len(winds))]}
+    if params.get("older_method", True):
+        context.progress(0.6, "the older method")
+        older = check_older_method(vehicle, winds, nominal)
+        out["older_method"] = [older.record(i) for i in range(len(winds))]
+    return out
+
+
+def check_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
+    """One check (the console's form): as checks_task, with single records."""
+    many = checks_task(context, params)
+    return {"nominal": many["nominal"], "check": many["checks"][0],
+            "older_method": many["older_method"][0] if "older_method" in many else None}
 
 
 TASKS: dict[str, TaskFn] = {"table": table_task, "sensitivity": sensitivity_task, "direct": direct_task,
-                            "checks": checks_task}
+                            "checks": checks_task, "check": check_task}

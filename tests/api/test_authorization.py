@@ -36,6 +36,7 @@ MINIMUM_ROLE: dict[tuple[str, str], str | None] = {
     ("POST", "/api/compensations"): "operator",
     ("GET", "/api/compensations"): "viewer",
     ("GET", "/api/compensations/{compensation_id}"): "viewer",
+    ("POST", "/api/checks"): "operator",
 }
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from app.api.routes import compensations, health, jobs, soundings, tables, tokens, vehicles
+from app.api.routes import checks, compensations, health, jobs, soundings, tables, tokens, vehicles
 
 ROUTERS = [health.router, tokens.router, vehicles.router, soundings.router, tables.router, jobs.router,
-           compensations.router]
+           compensations.router, checks.router]

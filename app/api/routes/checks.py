@@ -1,0 +1,58 @@
+"""POST /api/checks: fly a launcher setting through a wind and report the errors at t_e (a job of
+kind 'check'; the answer comes at once when the job ends within the wait, else poll the job)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fastapi import APIRouter, Response, status
+
+from app.api.deps import OperatorDep, SessionDep, StateDep
+from app.api.routes.soundings import read_stored
+from app.api.schemas import CheckAccepted, CheckCreate
+from app.core.units import speed_to_m_s
+from app.db.repositories import jobs, soundings, vehicles
+from app.errors import InputError
+from app.jobs.tasks import profile_to_dict
+
+router = APIRouter(prefix="/api/checks", tags=["checks"])
+
+
+@router.post("", response_model=CheckAccepted, status_code=status.HTTP_200_OK,
+             responses={202: {"model": CheckAccepted, "description": "still running: poll the job"}})
+def create_check(body: CheckCreate, response: Response, principal: OperatorDep, state: StateDep,
+                 session: SessionDep) -> CheckAccepted:
+    """Errors delta_gamma_p_deg and delta_azimuth_deg at t_e for the setting, and for the older method."""
+    version = (vehicles.get_version(session, body.vehicle, body.version) if body.version is not None
+               else vehicles.get_latest(session, body.vehicle))
+    design = body.wind_speed is not None or body.wind_from_deg is not None
+    if design == (body.sounding_id is not None):
+        raise InputError("sounding_id", body.sounding_id,
+                         "either a sounding or a design wind (wind_speed and wind_from_deg), not both")
+    wind: dict[str, Any]
+    if body.sounding_id is not None:
+        sounding_id = body.sounding_id
+        sounding = state.cached(state.sounding_cache, sounding_id,
+                                lambda: read_stored(soundings.get(session, sounding_id, with_original=True)))
+        wind = profile_to_dict(sounding.wind_profile())
+    else:
+        if body.wind_speed is None or body.wind_from_deg is None:
+            missing = "wind_speed" if body.wind_speed is None else "wind_from_deg"
+            raise InputError(missing, None, "both wind_speed and wind_from_deg for a design wind")
+        wind = {"design_speed_m_s": speed_to_m_s(body.wind_speed, body.units), "from_deg": body.wind_from_deg}
+    params = {"vehicle_version_id": version.id, "elevation_deg": [body.elevation_deg],
+              "azimuth_deg": [body.azimuth_deg], "winds": [wind], "older_method": body.older_method,
+              "firing_azimuth_deg": body.firing_azimuth_deg}
+    job, reused = state.runner.request("check", params, principal.name)
+    state.runner.wait(job.id, state.settings.direct_wait_s)
+    with state.sessions() as fresh:
+        job = jobs.get(fresh, job.id)
+    problems = (job.error or {}).get("problems") if job.status == "failed" else None
+    if problems:  # the method refused the input: the same 422 as a check before the job would give
+        first = problems[0]
+        raise InputError(first["field"], first["value"], first["allowed"],
+                         problems=[p["message"] for p in problems])
+    if job.status in ("queued", "running"):
+        response.status_code = status.HTTP_202_ACCEPTED
+    return CheckAccepted(job_id=job.id, status=job.status,  # type: ignore[arg-type]
+                         reused="running job" if reused else "no", result=job.result)

@@ -1,0 +1,60 @@
+"""POST /api/checks: the setting and the older method flown through a wind."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+
+@pytest.fixture
+def vehicle_api(api: Any, test_vehicle_body: dict[str, Any]) -> Any:
+    assert api.post("/api/vehicles", role="engineer", json=test_vehicle_body).status_code == 201
+    return api
+
+
+def test_the_nominal_setting_in_calm_air_has_no_error(vehicle_api: Any,
+                                                      test_vehicle_body: dict[str, Any]) -> None:
+    nominal = test_vehicle_body["nominal"]
+    r = vehicle_api.post("/api/checks", role="operator",
+                         json={"vehicle": "testrocket", "elevation_deg": nominal["elevation_deg"],
+                               "azimuth_deg": nominal.get("azimuth_deg", 0.0), "wind_speed": 0,
+                               "wind_from_deg": 0})
+    assert r.status_code == 200, r.text
+    answer = r.json()
+    assert answer["status"] == "succeeded"
+    check = answer["result"]["check"]
+    assert abs(check["delta_gamma_p_deg"]) < 1e-6 and abs(check["delta_azimuth_deg"]) < 1e-6
+    assert answer["result"]["nominal"]["elevation_deg"] == nominal["elevation_deg"]
+
+
+def test_a_head_wind_pitches_the_flight_down_and_the_older_method_answers_too(
+        vehicle_api: Any, test_vehicle_body: dict[str, Any]) -> None:
+    nominal = test_vehicle_body["nominal"]
+    azimuth = nominal.get("azimuth_deg", 0.0)
+    r = vehicle_api.post("/api/checks", role="operator",
+                         json={"vehicle": "testrocket", "elevation_deg": nominal["elevation_deg"],
+                               "azimuth_deg": azimuth, "wind_speed": 20, "units": "kt",
+                               "wind_from_deg": azimuth})
+    result = r.json()["result"]
+    assert result["check"]["delta_gamma_p_deg"] < -0.1  # METHOD 1: a head wind pitches it down
+    older = result["older_method"]
+    assert older["launcher_elevation_deg"] > nominal["elevation_deg"]  # it compensates upward
+    assert abs(older["delta_gamma_p_deg"]) < abs(result["check"]["delta_gamma_p_deg"])
+
+
+def test_bad_requests(vehicle_api: Any) -> None:
+    base = {"vehicle": "testrocket", "elevation_deg": 80, "azimuth_deg": 0}
+    cases = [(base | {"wind_speed": 5, "wind_from_deg": 0, "sounding_id": 1}, "sounding_id"),
+             (base, "sounding_id"),
+             (base | {"wind_speed": 5}, "wind_from_deg"),
+             (base | {"wind_speed": 5, "wind_from_deg": 0, "elevation_deg": 95}, "elevation_deg"),
+             (base | {"wind_speed": 5, "wind_from_deg": 0, "units": "furlong/s"}, "units")]
+    for body, field in cases:
+        r = vehicle_api.post("/api/checks", role="operator", json=body)
+        assert r.status_code == 422 and r.json()["detail"][0]["field"] == field, (body, r.text)
+    r = vehicle_api.post("/api/checks", role="operator", json=base | {"vehicle": "x", "wind_speed": 1,
+                                                                       "wind_from_deg": 0})
+    assert r.status_code == 404
+    r = vehicle_api.post("/api/checks", role="operator", json=base | {"sounding_id": 55})
+    assert r.status_code == 404
