@@ -14,6 +14,7 @@ import typer
 from app.catalog import load_vehicle
 from app.cli import cli
 from app.cli.common import print_json, reports_errors
+from app.core.angles import wrap_deg
 from app.core.atmosphere import AtmosphereTable
 from app.core.units import FT, speed_from_m_s, speed_to_m_s, unit_suffix
 from app.core.vehicle import Vehicle
@@ -287,17 +288,37 @@ def direct_command(
     launcher_elevation_m: Annotated[float | None, typer.Option(
         "--launcher-elevation", help="launcher height above sea level, m")] = None,
     azimuth: Annotated[float | None, typer.Option(help="firing azimuth, deg")] = None,
+    table: Annotated[str | None, typer.Option(help="a table of this vehicle: start from its "
+                                              "answer and report the weighting's error")] = None,
     json_output: JsonOpt = False,
 ) -> None:
     """Solve the launcher setting directly against the measured wind (batched Newton)."""
     v = load_vehicle(vehicle)
     profile, atmosphere, flags = _measured_wind(v, sounding, layers, launcher_elevation_m)
     nominal = vehicle_nominal(v, firing_azimuth_deg=azimuth)
-    sol = direct_solve(v, profile, nominal, atmosphere=atmosphere, progress=stderr_progress)
+    start: dict[str, Any] | None = None
+    if table is not None:
+        t = _read_table(table)
+        if t.layers is None or t.design_shape is None:
+            raise InputError("--table", table, "a table built for a vehicle (it carries the layers)")
+        if t.vehicle and t.vehicle.get("content_hash") != v.content_hash():
+            flags.append("the table was built for another version of this vehicle")
+        weighted = weigh_profile(profile, t.layers, t.design_shape)
+        setting = t.lookup(weighted.speed_m_s, weighted.from_deg, nominal.azimuth_deg)
+        start = {"weighted_wind_speed_m_s": weighted.speed_m_s,
+                 "weighted_wind_from_deg": weighted.from_deg, **setting.to_dict()}
+    sol = direct_solve(v, profile, nominal, atmosphere=atmosphere, progress=stderr_progress,
+                       start_elevation_deg=start["launcher_elevation_deg"] if start else None,
+                       start_azimuth_deg=start["launcher_azimuth_deg"] if start else None)
     older = check_older_method(v, profile, nominal, atmosphere=atmosphere)
     out = sol.to_dict()
     out["flags"] = flags + out["flags"]
     out["older_method"] = older.record(0)
+    if start is not None:
+        out["table"] = start
+        out["weighting_error_elevation_deg"] = start["launcher_elevation_deg"] - sol.launcher_elevation_deg
+        out["weighting_error_azimuth_deg"] = float(wrap_deg(start["launcher_azimuth_deg"]
+                                                            - sol.launcher_azimuth_deg))
     if json_output:
         print_json(out)
         return
@@ -307,6 +328,11 @@ def direct_command(
                f"{sol.residual_azimuth_deg:+.4f} deg)")
     typer.echo(f"older method: {older.elevation_deg[0]:.2f} / {older.azimuth_deg[0]:.2f} deg leaves "
                f"{older.delta_gamma_p_deg[0]:+.2f} / {older.delta_azimuth_deg[0]:+.2f} deg at t_e")
+    if start is not None:
+        typer.echo(f"the table through the weighted wind: {start['launcher_elevation_deg']:.2f} / "
+                   f"{start['launcher_azimuth_deg']:.2f} deg (weighting error "
+                   f"{out['weighting_error_elevation_deg']:+.2f} / "
+                   f"{out['weighting_error_azimuth_deg']:+.2f} deg)")
     for msg in out["flags"]:
         typer.echo(f"  flag: {msg}")
 

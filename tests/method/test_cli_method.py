@@ -79,7 +79,7 @@ def test_weigh_layers_and_compare(tmp_path: Path, exact_file: Path, exact_table)
     assert len(cmp["delta_elevation_deg"]) == len(cmp["speeds_ft_s"])
 
 
-def test_check_and_direct(tmp_path: Path, exact_table) -> None:
+def test_check_and_direct(tmp_path: Path, exact_table, exact_file: Path) -> None:
     setting = exact_table.lookup(6.0, 90.0)
     data = _json(["check", str(TEST_VEHICLE_PATH), "--elevation",
                   str(setting.launcher_elevation_deg), "--azimuth", str(setting.launcher_azimuth_deg),
@@ -92,6 +92,12 @@ def test_check_and_direct(tmp_path: Path, exact_table) -> None:
     direct = _json(["direct", str(TEST_VEHICLE_PATH), "--layers", str(layers), "--json"])
     assert direct["converged"] and abs(direct["residual_gamma_p_deg"]) <= 0.01
     assert "older_method" in direct
+    from_table = _json(["direct", str(TEST_VEHICLE_PATH), "--layers", str(layers), "--table",
+                        str(exact_file), "--json"])
+    assert from_table["launcher_elevation_deg"] == pytest.approx(direct["launcher_elevation_deg"],
+                                                                 abs=0.02)
+    assert from_table["weighting_error_elevation_deg"] == pytest.approx(
+        from_table["table"]["launcher_elevation_deg"] - from_table["launcher_elevation_deg"])
 
 
 def test_errors_name_the_option(tmp_path: Path) -> None:
