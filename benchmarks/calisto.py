@@ -17,7 +17,8 @@ inputs so that the two simulators fly the same rocket:
 - motor (RocketPy's SolidMotor): mass flow proportional to thrust (constant exhaust velocity = total
   impulse / propellant mass), BATES grains burning on the bore and both ends, grains fixed at their
   initial spacing; the rocket's mass, centre of gravity and inertias follow by the parallel-axis
-  theorem. No jet damping (see benchmarks/README.md for RocketPy's rate terms).
+  theorem. The terms of RocketPy's variable-mass equations linear in the body rate (exhaust and
+  inertia rate) become windcomp's jet-damping table (jet_damping).
 - launcher: RocketPy frees the rocket when its upper rail button leaves the rail, the nozzle
   starting at the rail's foot; its centre of dry mass has then travelled
   rail length - |nozzle - upper button|, which is windcomp's rail length travelled by the cg.
@@ -48,10 +49,10 @@ DRAG_FILE = "powerOffDragCurve.csv"  # the power-on curve is the same file, byte
 # -- the Calisto as RocketPy's example defines it (README.md), SI, RocketPy's z (toward the nose) --
 RADIUS_M = 0.0635
 MASS_WITHOUT_MOTOR_KG = 14.426
-INERTIA_WITHOUT_MOTOR = (6.321, 6.321, 0.034)  # about the centre of mass without motor (at z = 0)
+INERTIA_WITHOUT_MOTOR_KG_M2 = (6.321, 6.321, 0.034)  # about the centre of mass without motor (at z = 0)
 MOTOR_POSITION_Z_M = -1.255  # the motor's origin (its nozzle, nozzle_position 0)
 MOTOR_DRY_MASS_KG = 1.815
-MOTOR_DRY_INERTIA = (0.125, 0.125, 0.002)
+MOTOR_DRY_INERTIA_KG_M2 = (0.125, 0.125, 0.002)
 MOTOR_DRY_CM_M = 0.317  # from the nozzle toward the combustion chamber
 GRAINS_CM_M = 0.397
 BURN_TIME_S = 3.9
@@ -262,10 +263,10 @@ def mass_properties(curve_t: np.ndarray, curve_f: np.ndarray, times_s: np.ndarra
         height = GRAIN_HEIGHT_M - 2 * (r_in - GRAIN_INNER_RADIUS_M)
         grain_pitch = grain_mass * ((GRAIN_OUTER_RADIUS_M**2 + r_in**2) / 4 + height**2 / 12)
         propellant_pitch = GRAIN_NUMBER * grain_pitch + grain_mass * np.sum(spacing**2)
-        pitch[k] = (INERTIA_WITHOUT_MOTOR[0] + MASS_WITHOUT_MOTOR_KG * z_cg[k] ** 2
-                    + MOTOR_DRY_INERTIA[0] + MOTOR_DRY_MASS_KG * (z_motor_dry - z_cg[k]) ** 2
+        pitch[k] = (INERTIA_WITHOUT_MOTOR_KG_M2[0] + MASS_WITHOUT_MOTOR_KG * z_cg[k] ** 2
+                    + MOTOR_DRY_INERTIA_KG_M2[0] + MOTOR_DRY_MASS_KG * (z_motor_dry - z_cg[k]) ** 2
                     + propellant_pitch + m_p * (z_grains - z_cg[k]) ** 2)
-        roll[k] = (INERTIA_WITHOUT_MOTOR[2] + MOTOR_DRY_INERTIA[2]
+        roll[k] = (INERTIA_WITHOUT_MOTOR_KG_M2[2] + MOTOR_DRY_INERTIA_KG_M2[2]
                    + GRAIN_NUMBER * grain_mass * (GRAIN_OUTER_RADIUS_M**2 + r_in**2) / 2)
     thrust = np.interp(t, curve_t, curve_f, right=0.0)
     mass_rate = -thrust * m_p0 / total_impulse

@@ -139,7 +139,7 @@ def rocketpy_setup(fix_lever_arm: bool = True, fix_nozzle_gyration: bool = True,
     env.earth_rotation_vector = [0.0, 0.0, 0.0]
     motor = SolidMotor(
         thrust_source=str(data / calisto.THRUST_FILE), dry_mass=calisto.MOTOR_DRY_MASS_KG,
-        dry_inertia=calisto.MOTOR_DRY_INERTIA, nozzle_radius=calisto.NOZZLE_RADIUS_M,
+        dry_inertia=calisto.MOTOR_DRY_INERTIA_KG_M2, nozzle_radius=calisto.NOZZLE_RADIUS_M,
         grain_number=calisto.GRAIN_NUMBER, grain_density=calisto.GRAIN_DENSITY_KG_M3,
         grain_outer_radius=calisto.GRAIN_OUTER_RADIUS_M,
         grain_initial_inner_radius=calisto.GRAIN_INNER_RADIUS_M,
@@ -150,7 +150,7 @@ def rocketpy_setup(fix_lever_arm: bool = True, fix_nozzle_gyration: bool = True,
         coordinate_system_orientation="nozzle_to_combustion_chamber")
     rocket = Rocket(
         radius=calisto.RADIUS_M, mass=calisto.MASS_WITHOUT_MOTOR_KG,
-        inertia=calisto.INERTIA_WITHOUT_MOTOR, power_off_drag=str(data / calisto.DRAG_FILE),
+        inertia=calisto.INERTIA_WITHOUT_MOTOR_KG_M2, power_off_drag=str(data / calisto.DRAG_FILE),
         power_on_drag=str(data / "powerOnDragCurve.csv"), center_of_mass_without_motor=0.0,
         coordinate_system_orientation="tail_to_nose")
     rocket.add_motor(motor, position=calisto.MOTOR_POSITION_Z_M)
