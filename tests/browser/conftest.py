@@ -148,6 +148,12 @@ def build_table(service: Service, request: dict[str, Any], timeout_s: float = 12
 
 
 @pytest.fixture(scope="session")
+def table_builder(service: Service) -> Any:
+    """build_table bound to the running service: table_builder({request}) -> table id."""
+    return lambda request: build_table(service, request)
+
+
+@pytest.fixture(scope="session")
 def paper_table_id(service: Service) -> int:
     """A paper-mode table of the test vehicle (the note's procedure from our own runs)."""
     return build_table(service, {"vehicle": "testrocket", "mode": "paper"})
@@ -176,7 +182,8 @@ def page(browser: Any, service: Service) -> Iterator[Any]:
     pg = context.new_page()
     errors: list[str] = []
     pg.on("pageerror", lambda exc: errors.append(str(exc)))
-    pg.set_default_timeout(20_000)
+    # generous: the machine is shared, and a first job in a fresh worker compiles its kernels
+    pg.set_default_timeout(60_000)
     yield pg
     context.close()
     assert not errors, f"JavaScript errors in the console page: {errors}"

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from app.catalog import load_vehicle
 from app.core.units import SPEED_UNITS
 from app.core.wind import LayerWinds
 from app.method import CompensationTable, weigh_layers
@@ -181,3 +182,35 @@ def test_upload_a_sounding(console, table_id: int, reference_dir: Path) -> None:
         assert warning in flags_text
     assert "sounding" in page.inner_text("#launch-card").lower()
     console.shot("countdown-sounding")
+
+
+def test_stale_table_and_wind_outside_the_table_are_flagged(console, table_builder) -> None:
+    """A table built for version 1 of a vehicle that has moved on to version 2 is flagged stale on
+    the page and in the answer; a wind above the strongest design profile is flagged too."""
+    service = console.service
+    definition = load_vehicle(Path("tests/data/test_rocket.yaml")).model_dump(mode="json")
+    definition["name"] = "stalerocket"
+    with service.client("engineer") as client:
+        assert client.post("/api/vehicles", json=definition).status_code == 201
+    stale_id = table_builder({"vehicle": "stalerocket", "mode": "paper"})
+    definition["description"] = "version 2: the table above was built for version 1"
+    with service.client("engineer") as client:
+        second = client.post("/api/vehicles", params={"base_version": 1}, json=definition)
+    assert second.status_code == 201 and second.json()["version"] == 2
+    page = console.page
+    console.sign_in("operator")
+    page.select_option("#vehicle", "stalerocket")
+    page.wait_for_selector(f"#table option[value='{stale_id}']", state="attached")
+    page.select_option("#table", str(stale_id))
+    page.wait_for_selector("#stale-tag")
+    page.wait_for_selector("#layer-grid tbody tr >> nth=19")
+    for k in range(20):
+        page.fill(f"[data-field='layers.{k}.speed']", "80")
+        page.fill(f"[data-field='layers.{k}.from_deg']", "200")
+    page.uncheck("#direct")
+    page.click("#compute")
+    page.wait_for_selector("#logged")
+    flags = page.inner_text("#flags")
+    assert "STALE TABLE" in flags and "OUTSIDE THE TABLE" in flags
+    assert "STALE" in page.inner_text("#launch-card")
+    console.shot("countdown-stale-outside")
