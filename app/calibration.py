@@ -174,6 +174,7 @@ class RunSet:
     gamma_p_deg: np.ndarray
     gamma_y_prime_deg: np.ndarray
     time_s: np.ndarray  # NaN: the vehicle's t_e
+    profile_unit: str = "m/s"  # the unit the file gave the speeds in (for reports)
 
     def __len__(self) -> int:
         return int(self.run.size)
@@ -199,7 +200,8 @@ def read_runs_csv(text: str, source: str = "runs") -> RunSet:
                          "one profile_<unit> (profile_ft_s, profile_m_s, profile_kt, ...)")
     if not header & {"gamma_p_te_deg", "gamma_y_prime_te_deg"}:
         raise InputError(source, sorted(header), "a gamma_p_te_deg or gamma_y_prime_te_deg column")
-    speed_unit = SPEED_UNITS[speed_cols[0][8:].replace("_", "/")]
+    unit_name = speed_cols[0][8:].replace("_", "/")
+    speed_unit = SPEED_UNITS[unit_name]
 
     def column(name: str, row: dict[str, str], line: int, default: float = np.nan) -> float:
         text_value = (row.get(name) or "").strip()
@@ -226,7 +228,7 @@ def read_runs_csv(text: str, source: str = "runs") -> RunSet:
                 raise InputError(f"{source} row {i} {name}", row.get(name), "a number")
     arr = {k: np.asarray(v, dtype=float) for k, v in cols.items()}
     return RunSet(arr["run"].astype(int), arr["el"], arr["az"], arr["psi"], arr["v"], arr["gp"],
-                  arr["gy"], arr["t"])
+                  arr["gy"], arr["t"], unit_name)
 
 
 def read_runs_file(path: str | Path) -> RunSet:
@@ -385,13 +387,14 @@ def calibrate(vehicle: Vehicle, runs: RunSet, fits: list[Fit],
     before = evaluate(vehicle, runs, share)
     r0 = residuals(runs, before, share, altitude)
     n_res = r0.size
-    sol = least_squares(fun, x0, bounds=(0.0, 1.0), diff_step=1e-3, x_scale=1.0,
-                        max_nfev=max_evaluations, xtol=1e-6, ftol=1e-8)
+    sol = least_squares(fun, x0, bounds=(0.0, 1.0), jac="3-point", diff_step=1e-3, x_scale=1.0,
+                        max_nfev=max_evaluations, xtol=1e-6, ftol=1e-9)
     values_after = values_of(sol.x)
     after_vehicle = apply_parameters(vehicle, values_after)
     after = evaluate(after_vehicle, runs, share)
     at_bound = [n for i, n in enumerate(names) if sol.x[i] < 1e-3 or sol.x[i] > 1 - 1e-3]
-    return CalibrationResult(vehicle, after_vehicle, values_of(x0), values_after, before, after,
+    values_before = {n: float(start[i]) for i, n in enumerate(names)}
+    return CalibrationResult(vehicle, after_vehicle, values_before, values_after, before, after,
                              0.5 * float(np.sum(r0**2)), float(sol.cost), count[0],
                              str(sol.message), at_bound)
 
@@ -405,18 +408,23 @@ def rms_max(sim: np.ndarray, ref: np.ndarray) -> tuple[float, float]:
     return float(np.sqrt(np.mean(d**2))), float(np.max(np.abs(d)))
 
 
-def plausibility(vehicle: Vehicle, incidence_deg: float = 2.5,
-                 max_mach: float = 4.0) -> dict[str, float]:
-    """Static margin (calibres; x_cp - x_cg over the body diameter) over Mach up to max_mach and
-    the first stage's cg history, at a small incidence, and the range of the pitch damping."""
+def plausibility(vehicle: Vehicle, incidence_deg: float = 2.5) -> dict[str, float]:
+    """Static margin (calibres: x_cp - x_cg over the body diameter, at a small incidence) and the
+    pitch damping C_mq along the calm nominal flight up to t_e (or first-stage burnout): the Mach
+    number and the centre of gravity paired as they are flown."""
+    t_end = vehicle.t_e_s() or vehicle.burnout_time_s(0)
+    times = np.linspace(0.0, t_end, 101)
+    r = simulate(vehicle, vehicle.nominal.elevation_deg, vehicle.nominal.azimuth_deg, None,
+                 times_s=times)
+    mach = np.nan_to_num(r.mach[0])
     aero = vehicle.aerodynamics
     eta = np.asarray(aero.incidence_deg)
-    keep = np.asarray(aero.mach) <= max_mach
-    xcp = np.array([np.interp(incidence_deg, eta, row)
-                    for row, k in zip(aero.center_of_pressure, keep, strict=True) if k])
-    cg = np.asarray(vehicle.stages[0].cg_from_nose)
-    margin = (xcp[:, None] - cg[None, :]) / vehicle.body_diameter
-    damping = np.asarray(aero.pitch_damping)[keep]
+    xcp_mach = np.array([np.interp(incidence_deg, eta, row) for row in aero.center_of_pressure])
+    xcp = np.interp(mach, aero.mach, xcp_mach)
+    st = vehicle.stages[0]
+    cg = np.interp(times, st.time_s, st.cg_from_nose)
+    margin = (xcp - cg) / vehicle.body_diameter
+    damping = np.interp(mach, aero.mach, aero.pitch_damping)
     return {"static_margin_min_calibres": float(margin.min()),
             "static_margin_max_calibres": float(margin.max()),
             "pitch_damping_min": float(damping.min()), "pitch_damping_max": float(damping.max())}

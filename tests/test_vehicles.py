@@ -83,3 +83,35 @@ def test_shotput_sensitivity_below_1000_ft_is_about_55_percent(shotput: Vehicle)
 
     s = sensitivity_analysis(shotput, n_altitudes=40)
     assert s.share_below(1000 * FT) == pytest.approx(0.55, abs=0.04)
+
+
+def test_scout_published_figures_are_built_in(scout: Vehicle) -> None:
+    assert launch_acceleration_g(scout) == pytest.approx(2.7, abs=0.01)
+    assert scout.nominal.elevation_deg == 81.0
+    assert scout.body_length == pytest.approx(760.1 / 12 * FT)
+    assert scout.stages[0].mass[0] == pytest.approx(35_800 * 0.45359237, rel=1e-6)
+    assert np.allclose(np.asarray(scout.wind_analysis.design_profile.speeds) / FT, [10, 20, 30])
+    assert (scout.reference_area, scout.reference_length) == pytest.approx((FT**2, FT))
+    p = plausibility(scout)
+    assert 0.5 < p["static_margin_min_calibres"] <= p["static_margin_max_calibres"] < 6.0
+    assert p["pitch_damping_max"] < 0
+
+
+def _corrections(v: Vehicle, speed_ft_s: float) -> tuple[float, float]:
+    """(largest |elevation correction|, largest |azimuth correction|) of the note's table, deg."""
+    from app.method.paper_table import build_paper_table
+
+    table = build_paper_table(v)
+    row = table.rows[int(np.argmin(np.abs(table.speeds_m_s - speed_ft_s * FT)))]
+    elevation = np.abs(row.elevation_deg - v.nominal.elevation_deg)
+    return float(np.max(elevation)), float(np.max(np.abs(row.azimuth_offset_deg)))
+
+
+def test_scout_behaves_as_the_note_reports(shotput: Vehicle, scout: Vehicle) -> None:
+    # pitch corrections close to Shotput's for the same wind, larger azimuth corrections, about
+    # 48 deg at most for the 30 ft/s profile (vehicles/README.md says how well this is met)
+    shotput_el, shotput_az = _corrections(shotput, 30.0)
+    scout_el, scout_az = _corrections(scout, 30.0)
+    assert scout_el == pytest.approx(shotput_el, rel=0.15)
+    assert scout_az > shotput_az
+    assert scout_az == pytest.approx(48.0, abs=2.0)

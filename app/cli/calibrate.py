@@ -27,7 +27,7 @@ from app.calibration import (
 from app.catalog import REPO_ROOT, load_vehicle
 from app.cli import cli
 from app.cli.common import print_json, reports_errors
-from app.core.units import FT, LENGTH_UNITS
+from app.core.units import FT, LENGTH_UNITS, SPEED_UNITS
 from app.core.vehicle import Vehicle, from_si
 from app.errors import InputError
 
@@ -101,7 +101,9 @@ def comparison(runs: RunSet, ev: Evaluation) -> dict[str, Any]:
 
 
 def comparison_lines(runs: RunSet, ev: Evaluation, label: str = "sim") -> list[str]:
-    head = (f"{'run':>4} {'elev':>5} {'psi_w':>6} {'wind':>6} | {'gp note':>8} {'gp ' + label:>8} "
+    unit = runs.profile_unit
+    speed = runs.profile_m_s / SPEED_UNITS[unit]
+    head = (f"{'run':>4} {'elev':>5} {'psi_w':>6} {unit:>6} | {'gp note':>8} {'gp ' + label:>8} "
             f"{'diff':>6} | {'gy note':>8} {'gy ' + label:>8} {'diff':>6}")
     lines = [head, "-" * len(head)]
 
@@ -112,7 +114,7 @@ def comparison_lines(runs: RunSet, ev: Evaluation, label: str = "sim") -> list[s
         dp = ev.gamma_p_deg[i] - runs.gamma_p_deg[i]
         dy = ev.gamma_y_prime_deg[i] - runs.gamma_y_prime_deg[i]
         lines.append(f"{runs.run[i]:>4} {runs.elevation_deg[i]:5.0f} {runs.psi_w_deg[i]:6.0f} "
-                     f"{runs.profile_m_s[i]:6.2f} | {cell(runs.gamma_p_deg[i])} "
+                     f"{speed[i]:6.1f} | {cell(runs.gamma_p_deg[i])} "
                      f"{cell(ev.gamma_p_deg[i])} {dp:6.2f} | {cell(runs.gamma_y_prime_deg[i])} "
                      f"{cell(ev.gamma_y_prime_deg[i])} {dy:6.2f}".replace(" nan", "   -"))
     return lines
@@ -239,7 +241,8 @@ def reproduce_table1(
     if json_output:
         print_json(comparison(run_set, ev))
         return
-    typer.echo(f"Table I of TN D-645 ({path}) against {v.name}; wind speeds in m/s")
+    typer.echo(f"Table I of TN D-645 ({path}) against {v.name}: angles at t_e in deg; "
+               "gp = gamma_p, gy = gamma_y', diff = ours - note")
     for line in comparison_lines(run_set, ev):
         typer.echo(line)
     typer.echo(summary_line(run_set, ev))

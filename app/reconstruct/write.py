@@ -20,9 +20,10 @@ import numpy as np
 import yaml
 from scipy.optimize import brentq
 
+from app.calibration import PARAMETERS, apply_parameters
 from app.core.flight import simulate
 from app.core.units import FT
-from app.core.vehicle import parse_vehicle
+from app.core.vehicle import Vehicle, from_si, parse_vehicle
 from app.reconstruct.vehicles import ScoutParameters, ShotputParameters, build_scout, build_shotput
 
 SHOTPUT_ALTITUDE_AT_TE_FT = 42_000.0  # [pub] TN D-645
@@ -59,6 +60,25 @@ def solve_scout(p: ScoutParameters | None = None, altitude_ft: float = 42_000.0)
     return replace(p, t_e_s=round(t_e, 1))
 
 
+def max_azimuth_correction_deg(vehicle: Vehicle) -> float:
+    """Largest azimuth correction of the note's table (METHOD 7a) at the strongest design speed."""
+    from app.method.paper_table import build_paper_table
+
+    table = build_paper_table(vehicle)
+    return float(np.nanmax(np.abs(table.rows[-1].azimuth_offset_deg)))
+
+
+def solve_cp_shift_for_azimuth(vehicle: Vehicle, target_deg: float,
+                               bounds_ft: tuple[float, float] = (0.0, 5.0)) -> float:
+    """The aft shift (ft) of the centre of pressure at which the note's procedure gives the
+    target largest azimuth correction at the strongest design speed (Brent on the shift)."""
+    def miss(shift_ft: float) -> float:
+        trial = apply_parameters(vehicle, {"cp_shift_ft": shift_ft})
+        return max_azimuth_correction_deg(trial) - target_deg
+
+    return float(brentq(miss, *bounds_ft, xtol=0.05))
+
+
 def vehicle_yaml(data: dict[str, Any], header: str) -> str:
     comment = "".join(f"# {line}\n" for line in header.splitlines())
     return comment + yaml.safe_dump(data, sort_keys=False, width=100)
@@ -70,6 +90,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--rail-length-ft", type=float, default=None)
     parser.add_argument("--design-gradient-per-kft", type=float, default=None)
+    parser.add_argument("--apply", action="append", default=[], metavar="PARAM=VALUE",
+                        help="set a calibration parameter (app.calibration.PARAMETERS) afterwards, "
+                             "e.g. another vehicle's calibrated scale")
+    parser.add_argument("--match-azimuth-correction-deg", type=float, default=None,
+                        help="after --apply, move the cp aft until the note's procedure gives this "
+                             "largest azimuth correction at the strongest design speed")
     args = parser.parse_args(argv)
     overrides = {k: v for k, v in (("rail_length_ft", args.rail_length_ft),
                                    ("design_gradient_per_kft", args.design_gradient_per_kft))
@@ -82,6 +108,22 @@ def main(argv: list[str] | None = None) -> None:
         data, params = build_scout(sc), sc
     header = (f"Reconstructed by app/reconstruct (python -m app.reconstruct.write {args.vehicle}).\n"
               f"Parameters: {params}")
+    if args.apply:
+        values = {}
+        for item in args.apply:
+            name, _, value = item.partition("=")
+            if name not in PARAMETERS or not value:
+                parser.error(f"--apply {item}: expected PARAM=VALUE with PARAM one of "
+                             f"{', '.join(sorted(PARAMETERS))}")
+            values[name] = float(value)
+        data = from_si(apply_parameters(parse_vehicle(data), values), "US")
+        header += "\nThen applied: " + ", ".join(f"{k} = {v:g}" for k, v in values.items())
+    if args.match_azimuth_correction_deg is not None:
+        vehicle = parse_vehicle(data)
+        shift = solve_cp_shift_for_azimuth(vehicle, args.match_azimuth_correction_deg)
+        data = from_si(apply_parameters(vehicle, {"cp_shift_ft": shift}), "US")
+        header += (f"\nThen the cp moved {shift:.3f} ft aft: the note's procedure gives "
+                   f"{args.match_azimuth_correction_deg:g} deg largest azimuth correction")
     args.out.write_text(vehicle_yaml(data, header))
     print(f"wrote {args.out}")
 
