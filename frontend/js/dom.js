@@ -77,7 +77,7 @@ export function showErrors(root, error, { aliases = {}, box = null } = {}) {
       placed += 1;
       target.setAttribute("aria-invalid", "true");
       const box = target.closest(".field, td") || target.parentElement;
-      box.append(h("div", { class: "field-error", role: "alert" }, problem.message));
+      box.append(h("div", { class: "field-error", role: "alert" }, atField(problem)));
     } else {
       leftover.push(problem);
     }
@@ -93,6 +93,15 @@ export function showErrors(root, error, { aliases = {}, box = null } = {}) {
   }
   root.querySelector("[aria-invalid='true']")?.focus?.();
   return placed;
+}
+
+// At its field a problem needs no field path: "value: what is allowed" says it
+function atField(problem) {
+  if (/\bline \d+/.test(problem.message)) return problem.message;
+  if (problem.allowed && problem.value !== undefined && problem.value !== null && problem.value !== "None") {
+    return `${problem.value}: ${problem.allowed}`;
+  }
+  return problem.allowed || problem.message;
 }
 
 function bestControl(controls, path) {

@@ -214,3 +214,20 @@ def test_stale_table_and_wind_outside_the_table_are_flagged(console, table_build
     assert "STALE TABLE" in flags and "OUTSIDE THE TABLE" in flags
     assert "STALE" in page.inner_text("#launch-card")
     console.shot("countdown-stale-outside")
+
+
+def test_a_truncated_sounding_is_refused_at_the_file_field(console, reference_dir: Path,
+                                                           tmp_path: Path) -> None:
+    """A cut copy of a real IGRA file: the service says what is missing, at the file field."""
+    cut = tmp_path / "igra_cut.txt"
+    cut.write_bytes((reference_dir / "soundings" / "siphon_igra2_USM00070026-data.txt").read_bytes()[:3000])
+    page = console.page
+    console.sign_in("operator")
+    page.click("#source button[data-source='sounding']")
+    page.set_input_files("#sounding-file", str(cut))
+    page.click("#upload-sounding")
+    error = page.locator(".field:has(#sounding-file) .field-error")
+    error.wait_for()
+    assert "truncated" in error.inner_text() and "line" in error.inner_text()
+    assert page.locator("#sounding-summary").count() == 0
+    console.shot("countdown-sounding-refused")

@@ -35,7 +35,7 @@ def test_new_version_errors_at_their_fields(console) -> None:
     page.wait_for_selector("#not-stored")
     mass_error = page.locator("[data-field='stages.0.mass'] ~ .field-error")
     assert mass_error.count() == 1
-    assert "stages[0].mass[4]" in mass_error.inner_text() and "number" in mass_error.inner_text()
+    assert "heavy" in mass_error.inner_text() and "number" in mass_error.inner_text()
     assert page.get_attribute("[data-field='stages.0.mass']", "aria-invalid") == "true"
 
     # a negative area: the physical check names the field

@@ -36,7 +36,7 @@ export async function render(main) {
   els.formErrors = h("div", { class: "form-errors", hidden: true, id: "compute-errors" });
   els.answer = h("section", { class: "panel", id: "answer", "aria-live": "polite" });
   els.fig12 = h("div", { id: "chart-table", class: "chart tall" });
-  els.weighting = h("div", { id: "chart-weighting", class: "chart tall" });
+  els.weighting = h("div", { id: "chart-weighting", class: "tall" });
   els.card = h("section", { class: "launch-card", id: "launch-card" });
 
   const offered = can("compute");
