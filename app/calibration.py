@@ -285,6 +285,9 @@ def evaluate(vehicle: Vehicle, runs: RunSet, share: SensitivityShare | None = No
     times = np.where(np.isfinite(runs.time_s), runs.time_s, np.nan if t_e is None else t_e)
     if not np.all(np.isfinite(times)):
         raise InputError("time_s", "missing", "a time_s column or a vehicle with a fixed t_e")
+    if share is not None and t_e is None:
+        raise InputError("--sensitivity-below", "no t_e",
+                         "a vehicle whose wind analysis fixes t_e (t_e_rule 'fixed' or 'burnout')")
     output_times = np.unique(times if t_e is None else np.append(times, t_e))
     azimuth, winds = run_winds(vehicle, runs)
     az0, el0 = vehicle.nominal.azimuth_deg, vehicle.nominal.elevation_deg
