@@ -250,12 +250,13 @@ def fly_one(tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: n
     info[5] = steps
 
 
-def _fly_many(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
+@jit(parallel=True)
+def fly_batch(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
               azimuth_rad: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
               w_count: np.ndarray, out_times: np.ndarray, rtol: float, h_max: float,
               max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
               info: np.ndarray) -> None:
-    """Fly n trajectories (see the module docstring for the arrays)."""
+    """Fly n trajectories in parallel on numba's thread pool (arrays: see the module docstring)."""
     tt, mach_grid, eta_grid, aero = veh.time_table, veh.mach, veh.incidence_rad, veh.aero
     damping, params, breakpoints = veh.damping, veh.params, veh.breakpoints_s
     atm_grid, atm_table = atm.grid, atm.table
@@ -265,7 +266,19 @@ def _fly_many(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarra
                 out_times, rtol, h_max, max_steps, out_state[i], out_diag[i], info[i])
 
 
-#: parallel over trajectories on numba's thread pool
-fly_batch = jit(parallel=True)(_fly_many)
-#: the same on the calling thread: for a few trajectories, where waking the pool costs more
-fly_serial = jit(_fly_many)
+# A separate function, not a second jit of fly_batch's: numba's disk cache keys compiled code by
+# the Python function, so two jits of one function would share (and swap) one cache entry.
+@jit
+def fly_serial(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
+               azimuth_rad: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
+               w_count: np.ndarray, out_times: np.ndarray, rtol: float, h_max: float,
+               max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
+               info: np.ndarray) -> None:
+    """fly_batch on the calling thread: for a few trajectories, where waking the pool costs more."""
+    tt, mach_grid, eta_grid, aero = veh.time_table, veh.mach, veh.incidence_rad, veh.aero
+    damping, params, breakpoints = veh.damping, veh.params, veh.breakpoints_s
+    atm_grid, atm_table = atm.grid, atm.table
+    for i in range(elevation_rad.shape[0]):
+        fly_one(tt, mach_grid, eta_grid, aero, damping, params, breakpoints, atm_grid, atm_table,
+                elevation_rad[i], azimuth_rad[i], w_alt[i], w_n[i], w_e[i], w_count[i],
+                out_times, rtol, h_max, max_steps, out_state[i], out_diag[i], info[i])
