@@ -44,6 +44,8 @@ class Settings(BaseSettings):
     max_job_attempts: int = 3
     #: the longest a direct solve may take inside a POST /api/compensations before it answers 202
     direct_wait_s: float = 60.0
+    #: how long a checked bearer token is trusted without asking the database again (s)
+    token_cache_s: float = 5.0
     #: print the generated first admin token (the CLI turns this off for tests)
     print_first_token: bool = True
 

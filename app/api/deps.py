@@ -4,11 +4,13 @@ the role. Roles are ordered: viewer < operator < engineer < admin; each may do w
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+import time
+from collections.abc import Awaitable, Callable, Iterator
 from dataclasses import dataclass
 from typing import Annotated
 
 from fastapi import Depends, HTTPException, Request, status
+from fastapi.concurrency import run_in_threadpool
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
 
@@ -20,7 +22,7 @@ ROLE_RANK = {role: rank for rank, role in enumerate(tokens.ROLES)}
 _bearer = HTTPBearer(auto_error=False, description="A token from an admin (or printed at first start)")
 
 
-def get_state(request: Request) -> AppState:
+async def get_state(request: Request) -> AppState:
     return request.app.state.windcomp
 
 
@@ -47,22 +49,36 @@ class Principal:
         return ROLE_RANK[self.role] >= ROLE_RANK[role]
 
 
-def authenticate(state: StateDep,
-                 credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)]) -> Principal:
+def _lookup(state: AppState, token: str) -> Principal | None:
+    with session_scope(state.sessions) as session:
+        row = tokens.find_active(session, token)
+        return Principal(row.name, row.role) if row is not None else None
+
+
+async def authenticate(state: StateDep, credentials: Annotated[HTTPAuthorizationCredentials | None,
+                                                               Depends(_bearer)]) -> Principal:
+    """The caller of a bearer token. Known tokens are remembered for settings.token_cache_s (a
+    revocation through this process takes effect at once, through another within that time)."""
     if credentials is None or credentials.scheme.lower() != "bearer" or not credentials.credentials:
         raise HTTPException(status.HTTP_401_UNAUTHORIZED, "missing bearer token: send the header "
                             "'Authorization: Bearer <token>'", headers={"WWW-Authenticate": "Bearer"})
-    with session_scope(state.sessions) as session:
-        row = tokens.find_active(session, credentials.credentials)
-        principal = Principal(row.name, row.role) if row is not None else None
+    digest = tokens.hash_token(credentials.credentials)
+    cached = state.token_cache.get(digest)
+    now = time.monotonic()
+    if cached is not None and cached[1] > now:
+        return cached[0]
+    principal = await run_in_threadpool(_lookup, state, credentials.credentials)
     if principal is None:
         raise HTTPException(status.HTTP_401_UNAUTHORIZED, "unknown or revoked token",
                             headers={"WWW-Authenticate": "Bearer"})
+    if len(state.token_cache) > 10_000:
+        state.token_cache.clear()
+    state.token_cache[digest] = (principal, now + state.settings.token_cache_s)
     return principal
 
 
-def require(role: str) -> Callable[[Principal], Principal]:
-    def check(principal: Annotated[Principal, Depends(authenticate)]) -> Principal:
+def require(role: str) -> Callable[[Principal], Awaitable[Principal]]:
+    async def check(principal: Annotated[Principal, Depends(authenticate)]) -> Principal:
         if not principal.at_least(role):
             raise HTTPException(status.HTTP_403_FORBIDDEN,
                                 f"this needs the role {role} or higher; token {principal.name!r} has "

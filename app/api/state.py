@@ -25,6 +25,8 @@ class AppState:
     table_cache: dict[int, Any] = field(default_factory=dict)
     #: parsed soundings by id (stored soundings never change either)
     sounding_cache: dict[int, Any] = field(default_factory=dict)
+    #: bearer token digest -> (Principal, expiry on time.monotonic()); see deps.authenticate
+    token_cache: dict[str, Any] = field(default_factory=dict)
     cache_lock: threading.Lock = field(default_factory=threading.Lock)
 
     def cached(self, cache: dict[int, Any], key: int, load: Any, limit: int = 256) -> Any:

@@ -8,6 +8,7 @@ from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Query, status
+from fastapi.concurrency import run_in_threadpool
 from sqlalchemy.orm import Session
 
 from app.api.deps import OperatorDep, Principal, SessionDep, StateDep, ViewerDep
@@ -16,6 +17,7 @@ from app.api.schemas import CompensationCreate, CompensationPublic, LayerWindIn
 from app.api.state import AppState
 from app.core.units import speed_to_m_s
 from app.core.wind import LayerWinds, WindProfile
+from app.db.engine import session_scope
 from app.db.models import CompensationRecord
 from app.db.repositories import compensations, jobs, soundings, tables, vehicles
 from app.errors import InputError
@@ -93,11 +95,29 @@ def _public(row: CompensationRecord) -> CompensationPublic:
 
 
 @router.post("", response_model=CompensationPublic, status_code=status.HTTP_201_CREATED)
-def create_compensation(body: CompensationCreate, principal: OperatorDep, state: StateDep,
-                        session: SessionDep) -> CompensationPublic:
+async def create_compensation(body: CompensationCreate, principal: OperatorDep,
+                              state: StateDep) -> CompensationPublic:
     """Weighted wind (from `layers` or `sounding_id`, exactly one), the launcher setting read from the
     table, flags (wind above the table, settings outside the launcher's limits, a stale table), and
     with `direct` the direct solve against the same wind. Stored in the launch log."""
+    # This is the route a countdown calls most. The common case (typed layers, a table already in
+    # memory, the embedded SQLite file) is about a millisecond of CPU-bound work with no network
+    # wait, so it runs right here: a hop to a worker thread would cost more than it saves. Anything
+    # that can wait (PostgreSQL round trips, a sounding to read, a direct solve) goes to a thread.
+    quick = (body.layers is not None and not body.direct and body.table_id in state.table_cache
+             and state.engine.dialect.name == "sqlite")
+    if quick:
+        return compensate(body, principal, state)
+    return await run_in_threadpool(compensate, body, principal, state)
+
+
+def compensate(body: CompensationCreate, principal: Principal, state: AppState) -> CompensationPublic:
+    with session_scope(state.sessions) as session:
+        return _compensate(body, principal, state, session)
+
+
+def _compensate(body: CompensationCreate, principal: Principal, state: AppState,
+                session: Session) -> CompensationPublic:
     if (body.layers is None) == (body.sounding_id is None):
         raise InputError("layers", "both" if body.layers else "neither",
                          "exactly one of layers and sounding_id")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter, status
 
-from app.api.deps import AdminDep, SessionDep
+from app.api.deps import AdminDep, SessionDep, StateDep
 from app.api.schemas import TokenCreate, TokenCreated, TokenPublic
 from app.db.repositories import ConflictError, tokens
 
@@ -24,9 +24,12 @@ def create_token(body: TokenCreate, _admin: AdminDep, session: SessionDep) -> To
 
 
 @router.delete("/{token_id}", response_model=TokenPublic)
-def revoke_token(token_id: int, admin: AdminDep, session: SessionDep) -> TokenPublic:
+def revoke_token(token_id: int, admin: AdminDep, state: StateDep, session: SessionDep) -> TokenPublic:
     """Revoke a token; it stops working at once. An admin cannot revoke the token it is using."""
     row = next((t for t in tokens.list_all(session) if t.id == token_id), None)
     if row is not None and row.name == admin.name and row.revoked_at is None:
         raise ConflictError("this is the token of the current request; revoke it with another admin token")
-    return TokenPublic.model_validate(tokens.revoke(session, token_id))
+    revoked = TokenPublic.model_validate(tokens.revoke(session, token_id))
+    session.commit()
+    state.token_cache.clear()  # this process stops accepting it at once
+    return revoked

@@ -4,20 +4,26 @@ from __future__ import annotations
 
 from typing import Any
 
-from sqlalchemy import select
+from sqlalchemy import insert, select
 from sqlalchemy.orm import Session
 
-from app.db.models import CompensationRecord
+from app.db.models import CompensationRecord, utcnow
 from app.db.repositories import NotFoundError
+
+# on the Table, not the mapped class: Session.execute then takes the plain Core path, not the ORM's
+# bulk-insert machinery
+_TABLE = CompensationRecord.__table__
+_INSERT = insert(_TABLE).returning(_TABLE.c.id)
 
 
 def add(session: Session, *, created_by: str, table_id: int | None, sounding_id: int | None,
         direct: bool, inputs: dict[str, Any], outputs: dict[str, Any]) -> CompensationRecord:
-    row = CompensationRecord(created_by=created_by, table_id=table_id, sounding_id=sounding_id,
-                             direct=direct, inputs=inputs, outputs=outputs)
-    session.add(row)
-    session.flush()
-    return row
+    """Append an entry. A Core INSERT ... RETURNING rather than the ORM's unit of work: this is the
+    write of the busiest route, and the entry never changes afterwards."""
+    values = {"created_at": utcnow(), "created_by": created_by, "table_id": table_id,
+              "sounding_id": sounding_id, "direct": direct, "inputs": inputs, "outputs": outputs}
+    new_id = session.execute(_INSERT, values).scalar_one()
+    return CompensationRecord(id=new_id, **values)
 
 
 def get(session: Session, compensation_id: int) -> CompensationRecord:

@@ -85,6 +85,7 @@ def add_version(session: Session, vehicle: Vehicle, *, source: str, created_by: 
 
 
 def newest_version_number(session: Session, name: str) -> int:
-    """The newest version number of a vehicle (0 when it has none)."""
-    stmt = select(func.max(VehicleVersion.version)).where(VehicleVersion.name == name)
-    return int(session.scalar(stmt) or 0)
+    """The newest version number of a vehicle (0 when it has none). Asked on every compensation, so
+    on the Table's columns: a plain Core query, without the ORM's compilation layer."""
+    columns = VehicleVersion.__table__.c
+    return int(session.scalar(select(func.max(columns.version)).where(columns.name == name)) or 0)

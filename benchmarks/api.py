@@ -1,0 +1,202 @@
+"""Speed of the service: POST /api/compensations from a stored table, on loopback.
+
+Starts `windcomp serve` in a subprocess on 127.0.0.1 with a fresh embedded database, stores the
+test vehicle and a paper-mode table, then runs N concurrent keep-alive clients (default 32) for a
+fixed time (default 20 s per phase). Each client posts the same operator request (20 typed layer
+winds). Two phases: a closed loop (each client sends its next request when the answer is in: the
+most the server can do) and an open loop (--rate requests/s offered in all, on a fixed schedule;
+latency counted from the scheduled send time). Prints requests per second, latency percentiles over
+every request of the phase and the server's CPU time per request; every answer must be 201 (other
+statuses are counted and printed). Targets (issue 6): p99 <= 25 ms, >= 500 requests/s.
+
+The server's CPU time per request is the figure that does not depend on what else the machine is
+doing; the latencies do (the load average is printed beside them).
+
+The clients speak HTTP/1.1 on raw asyncio streams so that the load generator spends as little of
+the machine's CPU as possible; the server and the clients share this machine's cores.
+
+Run: .venv/bin/python benchmarks/api.py [--clients 32] [--seconds 20] [--rate 500]
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import re
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import httpx
+import yaml
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+TOKEN = "benchmark-admin-token"
+_LENGTH = re.compile(rb"content-length:\s*(\d+)", re.IGNORECASE)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def start_server(data_dir: Path, port: int) -> subprocess.Popen[bytes]:
+    env = os.environ | {"WINDCOMP_DATA_DIR": str(data_dir), "WINDCOMP_ADMIN_TOKEN": TOKEN,
+                        "WINDCOMP_LOAD_BUNDLED_VEHICLES": "false", "WINDCOMP_WORKERS": "1"}
+    for key in ("WINDCOMP_DATABASE_URL", "WINDCOMP_DASK_SCHEDULER", "WINDCOMP_EXECUTOR"):
+        env.pop(key, None)
+    log = (data_dir / "server.log").open("wb")
+    process = subprocess.Popen([sys.executable, "-c", "from app.cli import main; main()", "serve",
+                                "--host", "127.0.0.1", "--port", str(port)],
+                               cwd=REPO_ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
+                               start_new_session=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        try:
+            if httpx.get(f"http://127.0.0.1:{port}/api/health", timeout=1).status_code == 200:
+                return process
+        except httpx.HTTPError:
+            time.sleep(0.2)
+    os.killpg(process.pid, signal.SIGKILL)
+    raise SystemExit(f"the server did not start; see {data_dir / 'server.log'}")
+
+
+def prepare(base: str) -> tuple[dict[str, object], str]:
+    """Store the test vehicle and a paper table; return the request body and an operator token."""
+    admin = {"Authorization": f"Bearer {TOKEN}"}
+    vehicle = yaml.safe_load((REPO_ROOT / "tests" / "data" / "test_rocket.yaml").read_text())
+    httpx.post(f"{base}/api/vehicles", json=vehicle, headers=admin, timeout=30).raise_for_status()
+    job_id = httpx.post(f"{base}/api/tables", json={"vehicle": vehicle["name"], "mode": "paper"},
+                        headers=admin, timeout=30).json()["job_id"]
+    deadline = time.monotonic() + 300
+    while (job := httpx.get(f"{base}/api/jobs/{job_id}", headers=admin).json())["status"] != "succeeded":
+        if job["status"] in ("failed", "cancelled") or time.monotonic() > deadline:
+            raise SystemExit(f"the table job did not succeed: {job['status']}: {job['message']}")
+        time.sleep(0.2)
+    table_id = job["result"]["table_id"]
+    table = httpx.get(f"{base}/api/tables/{table_id}", headers=admin).json()["data"]
+    n_layers = len(table["layers"]["bottom_m"])
+    operator = httpx.post(f"{base}/api/tokens", json={"name": "bench-operator", "role": "operator"},
+                          headers=admin).json()["token"]
+    layers = [{"layer": k + 1, "speed_kt": 8.0 + 0.5 * k, "from_deg": (250.0 + 3 * k) % 360}
+              for k in range(n_layers)]
+    return {"table_id": table_id, "layers": layers, "note": "benchmark"}, operator
+
+
+def raw_request(port: int, token: str, body: dict[str, object]) -> bytes:
+    payload = json.dumps(body).encode()
+    head = (f"POST /api/compensations HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+            f"Authorization: Bearer {token}\r\nContent-Type: application/json\r\n"
+            f"Content-Length: {len(payload)}\r\n\r\n")
+    return head.encode() + payload
+
+
+async def client(port: int, request: bytes, stop_at: float, latencies: list[float],
+                 statuses: dict[int, int], interval_s: float | None, offset_s: float) -> None:
+    """One keep-alive connection. Closed loop (interval_s None): the next request as soon as the
+    answer is in. Open loop: a request every interval_s on a fixed schedule, latency counted from
+    the scheduled time (so a server that falls behind is not flattered by the clients waiting)."""
+    reader, writer = await asyncio.open_connection("127.0.0.1", port)
+    due = time.perf_counter() + offset_s
+    try:
+        while time.perf_counter() < stop_at:
+            if interval_s is not None:
+                wait = due - time.perf_counter()
+                if wait > 0:
+                    await asyncio.sleep(wait)
+                start = due
+                due += interval_s
+            else:
+                start = time.perf_counter()
+            writer.write(request)
+            head = await reader.readuntil(b"\r\n\r\n")
+            match = _LENGTH.search(head)
+            await reader.readexactly(int(match.group(1)) if match else 0)
+            latencies.append(time.perf_counter() - start)
+            status = int(head[9:12])
+            statuses[status] = statuses.get(status, 0) + 1
+    finally:
+        writer.close()
+
+
+async def load(port: int, request: bytes, clients: int, seconds: float,
+               rate: float | None = None) -> tuple[list[float], dict[int, int], float]:
+    """Run the clients for `seconds`; rate: total requests/s offered (open loop), None: closed loop."""
+    latencies: list[float] = []
+    statuses: dict[int, int] = {}
+    start = time.perf_counter()
+    stop_at = start + seconds
+    interval = clients / rate if rate else None
+    await asyncio.gather(*(client(port, request, stop_at, latencies, statuses, interval,
+                                  (interval or 0.0) * k / clients) for k in range(clients)))
+    return latencies, statuses, time.perf_counter() - start
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process so far (Linux /proc), s."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def percentile(sorted_values: list[float], q: float) -> float:
+    index = min(len(sorted_values) - 1, max(0, round(q / 100 * (len(sorted_values) - 1))))
+    return sorted_values[index]
+
+
+def report(title: str, latencies: list[float], statuses: dict[int, int], elapsed: float,
+           server_cpu_s: float) -> None:
+    done = sorted(latencies)
+    others = {k: v for k, v in statuses.items() if k != 201}
+    print(title)
+    print(f"  requests: {len(done)}  answered 201: {statuses.get(201, 0)}  other: {others or 'none'}")
+    print(f"  throughput: {len(done) / elapsed:.0f} requests/s   (target >= 500)")
+    print(f"  latency: p50 {1000 * statistics.median(done):.1f} ms"
+          f"   p90 {1000 * percentile(done, 90):.1f} ms"
+          f"   p99 {1000 * percentile(done, 99):.1f} ms   max {1000 * done[-1]:.1f} ms"
+          "   (target p99 <= 25 ms)")
+    print(f"  server CPU: {1000 * server_cpu_s / max(len(done), 1):.2f} ms per request "
+          f"({100 * server_cpu_s / elapsed:.0f} % of one core); load average of the machine now: "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--clients", type=int, default=32)
+    parser.add_argument("--seconds", type=float, default=20.0, help="length of each phase")
+    parser.add_argument("--rate", type=float, default=500.0,
+                        help="requests/s offered in the open-loop phase (0: skip it)")
+    parser.add_argument("--warmup-seconds", type=float, default=2.0)
+    args = parser.parse_args()
+
+    with tempfile.TemporaryDirectory(prefix="windcomp-bench-") as folder:
+        port = _free_port()
+        server = start_server(Path(folder), port)
+        try:
+            body, token = prepare(f"http://127.0.0.1:{port}")
+            request = raw_request(port, token, body)
+            asyncio.run(load(port, request, args.clients, args.warmup_seconds))  # warm caches and pools
+            phases = [("closed loop", None)] + ([("open loop", args.rate)] if args.rate > 0 else [])
+            for name, rate in phases:
+                cpu_before = cpu_seconds(server.pid)
+                latencies, statuses, elapsed = asyncio.run(load(port, request, args.clients, args.seconds,
+                                                                rate))
+                what = ("as fast as answers come" if rate is None
+                        else f"{rate:.0f} requests/s offered on a fixed schedule")
+                report(f"POST /api/compensations, {args.clients} clients on loopback, {elapsed:.1f} s, "
+                       f"{name} ({what}); one server process", latencies, statuses, elapsed,
+                       cpu_seconds(server.pid) - cpu_before)
+        finally:
+            os.killpg(server.pid, signal.SIGTERM)
+            server.wait(timeout=30)
+
+
+if __name__ == "__main__":
+    main()
