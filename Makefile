@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/windcomp simulate tests/data/test_rocket.yaml --wind-speed 30 --wind-from 90
+	$(BIN)/windcomp serve
 
 test: $(STAMP)
 	$(BIN)/ruff check .
