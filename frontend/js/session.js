@@ -15,6 +15,7 @@ const NEEDS = {
   upload_vehicle: "engineer",
   build_table: "engineer",
   run_analysis: "engineer",
+  check_setting: "operator",
   cancel_job: "engineer",
 };
 

@@ -69,3 +69,28 @@ def test_the_note_mode_runs_are_plotted(console, paper_table_id: int) -> None:
     for chart in ("runs-head", "runs-elevation", "runs-psi-pitch", "runs-psi-yaw", "sensitivity"):
         page.wait_for_selector(f"#chart-{chart}[data-drawn='true']", timeout=60_000)
     console.shot("analysis-paper-table")
+
+
+def test_check_a_setting_through_a_design_wind(console) -> None:
+    page = console.page
+    console.sign_in("operator")
+    console.open("analysis", "analysis")
+    page.select_option("#check-vehicle", "testrocket")
+    page.fill("#check-elevation", "81")
+    page.fill("#check-azimuth", "10")
+    page.select_option("#check-units", "ft/s")
+    page.fill("#check-speed", "20")
+    page.fill("#check-from", "330")
+    page.click("#check")
+    page.wait_for_selector("#check-table")
+    shown = page.locator("#check-table tbody tr").first.locator("td").all_inner_texts()
+    with console.service.client("operator") as client:
+        answer = client.post("/api/checks", json={
+            "vehicle": "testrocket", "elevation_deg": 81, "azimuth_deg": 10, "units": "ft/s",
+            "wind_speed": 20, "wind_from_deg": 330})
+    assert answer.status_code == 200, answer.text
+    check = answer.json()["result"]["check"]
+    assert float(shown[2]) == pytest.approx(check["delta_gamma_p_deg"], abs=0.0006)
+    assert float(shown[3]) == pytest.approx(check["delta_azimuth_deg"], abs=0.0006)
+    assert page.locator("#check-table tbody tr").count() == 2  # the older method beside it
+    console.shot("analysis-check")

@@ -22,6 +22,8 @@ DAY_SPEED_FT_S = [24, 23, 22, 21, 21, 20, 19, 19, 18, 18, 17, 17, 16, 15, 15, 14
 DAY_FROM_DEG = [285, 287, 289, 291, 293, 295, 297, 299, 300, 302, 304, 306, 308, 310, 312, 314, 316, 318,
                 320, 322]
 
+TEST_VEHICLE = Path(__file__).resolve().parents[2] / "tests" / "data" / "test_rocket.yaml"
+
 
 @pytest.fixture()
 def table_id(paper_table_id: int) -> int:
@@ -188,7 +190,7 @@ def test_stale_table_and_wind_outside_the_table_are_flagged(console, table_build
     """A table built for version 1 of a vehicle that has moved on to version 2 is flagged stale on
     the page and in the answer; a wind above the strongest design profile is flagged too."""
     service = console.service
-    definition = load_vehicle(Path("tests/data/test_rocket.yaml")).model_dump(mode="json")
+    definition = load_vehicle(TEST_VEHICLE).model_dump(mode="json")
     definition["name"] = "stalerocket"
     with service.client("engineer") as client:
         assert client.post("/api/vehicles", json=definition).status_code == 201

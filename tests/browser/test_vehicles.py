@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import yaml
+
+TEST_VEHICLE = Path(__file__).resolve().parents[2] / "tests" / "data" / "test_rocket.yaml"
+
 
 def test_vehicle_list_and_view(console) -> None:
     console.sign_in("viewer")
@@ -60,3 +66,22 @@ def test_new_version_errors_at_their_fields(console) -> None:
     with console.service.client("viewer") as client:
         stored = client.get("/api/vehicles/testrocket-edit").json()
     assert stored["definition"]["reference_area"] == 0.0707
+
+
+def test_a_yaml_file_with_problems_is_refused_by_field(console, tmp_path) -> None:
+    document = yaml.safe_load(TEST_VEHICLE.read_text())
+    document["name"] = "yamlrocket"
+    document["launcher"]["rail_length"] = -3
+    path = tmp_path / "yamlrocket.yaml"
+    path.write_text(yaml.safe_dump(document))
+    page = console.page
+    console.sign_in("engineer")
+    console.open("vehicles", "vehicles")
+    page.set_input_files("#vehicle-file", str(path))
+    page.click("#upload-file")
+    page.wait_for_selector("#not-stored")
+    listed = page.inner_text("#vehicle-errors")
+    assert "launcher.rail_length" in listed and "-3" in listed
+    with console.service.client("viewer") as client:
+        assert client.get("/api/vehicles/yamlrocket").status_code == 404
+    console.shot("vehicle-yaml-refused")

@@ -20,7 +20,7 @@ export async function render(main) {
     can("build_table") ? buildPanel(vehicles, (id) => loadTables(tablesPanel, detail, id))
       : h("p", { class: "muted" }, `Building tables needs the role engineer (you are ${session.role}).`),
     tablesPanel, detail,
-    can("run_analysis") ? checkPanel(vehicles) : null);
+    can("check_setting") ? checkPanel(vehicles) : null);
   await loadTables(tablesPanel, detail);
   return () => { following?.stop(); following = null; };
 }
@@ -271,6 +271,17 @@ function checkPanel(vehicles) {
       field("or sounding #", sounding, { name: "sounding_id" }),
       h("button", { type: "submit", class: "primary", id: "check" }, "Check")),
     h("div", { class: "form-errors", hidden: true }), result, h("div", { class: "charts" }, traj.side, traj.ground));
+  // a setting handed over by the countdown page ("check this setting")
+  const handed = JSON.parse(sessionStorage.getItem("windcomp.check") || "null");
+  if (handed) {
+    sessionStorage.removeItem("windcomp.check");
+    vehicle.value = handed.vehicle;
+    elevation.value = handed.elevation_deg.toFixed(3);
+    azimuth.value = handed.azimuth_deg.toFixed(3);
+    if (handed.sounding_id) sounding.value = String(handed.sounding_id);
+    else { units.value = handed.units; speed.value = handed.wind_speed.toFixed(2); from.value = handed.wind_from_deg.toFixed(1); }
+    setTimeout(() => form.scrollIntoView(), 0);
+  }
   form.addEventListener("submit", async (event) => {
     event.preventDefault();
     clearErrors(form);
@@ -280,8 +291,10 @@ function checkPanel(vehicles) {
     else { body.wind_speed = numberOrText(speed.value.trim()); body.wind_from_deg = numberOrText(from.value.trim()); }
     fill(result, h("p", { class: "muted" }, "Flying…"));
     try {
-      let answer = await api("POST", "/api/checks", { json: body });
-      if (answer.job_id && answer.delta_gamma_p_deg === undefined) answer = (await followJob(answer.job_id).promise).result;
+      const accepted = await api("POST", "/api/checks", { json: body });
+      // the answer comes at once when the job ends within the service's wait, else follow the job
+      const answer = accepted.result ?? (await followJob(accepted.job_id, (job) => fill(result,
+        h("p", { class: "muted" }, `Flying… ${Math.round(100 * job.progress)} % ${job.message}`))).promise).result;
       showCheck(result, traj, answer);
     } catch (err) {
       fill(result);
@@ -292,16 +305,18 @@ function checkPanel(vehicles) {
 }
 
 function showCheck(result, traj, answer) {
-  const checks = answer.check ?? answer;
-  const older = answer.older_method ?? answer.dispersion_angle;
+  const checks = answer.check;
+  const older = answer.older_method;
   const rows = [["this setting", checks]];
   if (older) rows.push(["older method (dispersion angles)", older]);
-  fill(result, h("table", { class: "data", id: "check-table" },
+  const nominal = answer.nominal ?? {};
+  fill(result, h("p", {}, `Against the nominal flight: γp* ${num(nominal.gamma_p_te_deg, 2)} deg and azimuth ${num(nominal.azimuth_deg, 1)} deg at t_e ${num(nominal.t_e_s, 2)} s.`),
+    h("table", { class: "data", id: "check-table" },
     h("thead", {}, h("tr", {}, ["", "Elevation (deg)", "Azimuth (deg true)", "Δγp at t_e (deg)", "ΔA at t_e (deg)", "Warnings"].map((x) => h("th", {}, x)))),
     h("tbody", {}, rows.map(([label, c]) => h("tr", {}, h("th", {}, label), h("td", { class: "num" }, num(c.launcher_elevation_deg, 2)),
       h("td", { class: "num" }, num(c.launcher_azimuth_deg, 2)), h("td", { class: "num" }, num(c.delta_gamma_p_deg, 3)),
       h("td", { class: "num" }, num(c.delta_azimuth_deg, 3)), h("td", {}, (c.warnings ?? []).join("; ") || "none"))))));
-  const t = answer.trajectory ?? checks.trajectory;
+  const t = answer.trajectory;
   if (t?.altitude_m) {
     const north = t.north_m ?? t.position_m?.map((p) => p[0]);
     const east = t.east_m ?? t.position_m?.map((p) => p[1]);

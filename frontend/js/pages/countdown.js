@@ -21,6 +21,7 @@ export async function render(main) {
   const els = {};
   els.vehicle = h("select", { id: "vehicle" });
   els.table = h("select", { id: "table" });
+  els.firing = h("input", { type: "text", inputmode: "decimal", id: "firing-azimuth", size: 8, placeholder: "table's" });
   els.tableInfo = h("div", { id: "table-info", class: "hint" });
   els.units = h("div", { class: "segmented", role: "group", "aria-label": "speed units", id: "units" },
     SPEED_UNITS.map((unit) => h("button", { type: "button", dataset: { unit }, "aria-pressed": String(unit === state.unit),
@@ -38,6 +39,7 @@ export async function render(main) {
   els.fig12 = h("div", { id: "chart-table", class: "chart tall" });
   els.weighting = h("div", { id: "chart-weighting", class: "tall" });
   els.card = h("section", { class: "launch-card", id: "launch-card" });
+  els.root = main;
 
   const offered = can("compute");
   els.form = h("form", { class: "panel", id: "wind-form", novalidate: true },
@@ -55,6 +57,7 @@ export async function render(main) {
     h("section", { class: "panel", id: "setup" }, h("div", { class: "row" },
       field("Vehicle", els.vehicle, { name: "vehicle" }),
       field("Compensation table", els.table, { name: "table_id" }),
+      field("Firing azimuth", els.firing, { name: "firing_azimuth_deg", unit: "deg true", hint: "blank: the table's" }),
       h("div", { class: "field" }, h("label", {}, "Speed units"), els.units)), els.tableInfo),
     h("div", { class: "cols" }, els.form, h("div", {}, els.answer,
       h("section", { class: "panel" }, els.fig12))),
@@ -229,6 +232,7 @@ function warningText(w) {
 // -- computing -----------------------------------------------------------------------------
 function requestBody(els) {
   const body = { table_id: Number(state.table?.id), direct: els.direct.checked };
+  if (els.firing.value.trim()) body.firing_azimuth_deg = asNumber(els.firing.value.trim());
   if (state.source === "sounding") {
     body.sounding_id = state.sounding?.id ?? null;
     return body;
@@ -247,7 +251,7 @@ function asNumber(text) {
 }
 
 async function compute(els) {
-  clearErrors(els.form);
+  clearErrors(els.root);
   banner("");
   if (!state.table) {
     showErrors(els.form, { problems: [{ field: "", message: "Choose a table first." }] }, { box: els.formErrors });
@@ -274,7 +278,7 @@ async function compute(els) {
   } catch (err) {
     if (!state.result || err.status) state.result = null;
     renderAnswer(els);
-    const root = state.source === "sounding" ? els.soundingBox : els.form;
+    const root = els.root;
     const placed = showErrors(root, err instanceof ApiError ? err : { message: err.message },
       { aliases: { sounding_id: "file" }, box: state.source === "sounding" ? null : els.formErrors });
     if (!placed && !(err.problems?.length)) banner(err.message);
@@ -316,11 +320,26 @@ function renderAnswer(els, pending) {
   if (r) {
     children.push(h("div", { class: "row", style: "margin-top:0.75rem" },
       h("button", { type: "button", id: "print-card", onclick: () => window.print() }, "Print launch card"),
+      can("check_setting") ? h("button", { type: "button", id: "check-setting", onclick: () => handOverCheck(r) },
+        r.sounding_id ? "Check this setting through the sounding" : "Check this setting through the weighted wind") : null,
       h("span", { class: "muted", id: "logged" }, `Logged as entry #${r.id} at ${when(r.created_at)} by ${r.created_by}.`)));
   }
   fill(els.answer, ...children);
   renderLaunchCard(els);
   drawCharts(els);
+}
+
+// The check flies the setting through the measured sounding, or through the design profile of
+// the weighted wind (which is what the table's answer was made for).
+function handOverCheck(r) {
+  const out = r.outputs;
+  const handed = { vehicle: out.vehicle.name, elevation_deg: out.setting.launcher_elevation_deg,
+    azimuth_deg: out.setting.launcher_azimuth_deg };
+  if (r.sounding_id) handed.sounding_id = r.sounding_id;
+  else Object.assign(handed, { units: state.unit, wind_speed: inUnit(out.weighted_wind.weighted_wind_speed_m_s),
+    wind_from_deg: out.weighted_wind.weighted_wind_from_deg });
+  sessionStorage.setItem("windcomp.check", JSON.stringify(handed));
+  location.hash = "#/analysis";
 }
 
 // what the operator must not miss, in words

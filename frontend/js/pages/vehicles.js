@@ -111,21 +111,25 @@ function uploadPanel(current, definition) {
   const errors = h("div", { class: "form-errors", hidden: true, id: "vehicle-errors" });
   const file = h("input", { type: "file", id: "vehicle-file", accept: ".yaml,.yml,.json" });
   const formBox = h("div", { id: "vehicle-form-box" });
+  // a YAML file's problems are listed by field under the file (the form below shows another
+  // document); a JSON file is put into the form first, so its problems land at their fields
+  const fileBox = h("div", { id: "vehicle-file-box" },
+    h("div", { class: "row" }, field("Vehicle file", file, { name: "body", hint: "YAML or JSON" }),
+      h("button", { type: "button", id: "upload-file", onclick: () => sendFile() }, "Upload file")),
+    errors);
   let form = null;
   const panel = h("section", { class: "panel", id: "upload-panel" },
     h("h2", {}, current ? `New version of ${current.name}` : "Store a vehicle"),
     h("p", {}, current
       ? "Edit the fields (SI units, as stored) and store: the service keeps every version; tables built for an older version are flagged stale."
       : "Upload a vehicle file (YAML or JSON, units SI or US, as in vehicles/*.yaml)."),
-    h("div", { class: "row" }, field("Vehicle file", file, { name: "body", hint: "YAML or JSON" }),
-      h("button", { type: "button", id: "upload-file", onclick: () => sendFile() }, "Upload file")),
-    errors, status, formBox);
+    fileBox, status, formBox);
   if (definition) {
     form = buildForm(definition);
     fill(formBox, form, h("p", {}, h("button", { type: "button", class: "primary", id: "store-version",
       onclick: () => {
         const document = readForm(form);
-        send(JSON.stringify(document), "application/json", document.name);
+        send(JSON.stringify(document), "application/json", document.name, panel);
       } }, "Store as new version")));
   }
 
@@ -137,22 +141,28 @@ function uploadPanel(current, definition) {
     }
     const text = await file.files[0].text();
     const isJson = /\.json$/i.test(file.files[0].name) || text.trim().startsWith("{");
+    let document = null;
     if (isJson) {
-      // shown as a form, so that the service's problems land at their fields
       try {
-        form = buildForm(JSON.parse(text));
-        fill(formBox, form);
+        document = JSON.parse(text);
+        form = buildForm(document);
+        fill(formBox, form, h("p", {}, h("button", { type: "button", class: "primary", id: "store-version",
+          onclick: () => { const d = readForm(form); send(JSON.stringify(d), "application/json", d.name, panel); } },
+        "Store as new version")));
       } catch { /* not parseable here: the service says why */ }
     }
-    await send(text, isJson ? "application/json" : "application/yaml", null);
+    await send(text, isJson ? "application/json" : "application/yaml", document?.name ?? null,
+      document ? panel : fileBox);
   }
 
-  async function send(body, type, name) {
+  async function send(body, type, name, errorRoot) {
     clearErrors(panel);
     fill(status);
     // an edit says which version it was made on (the service answers 409 if the vehicle moved
     // on meanwhile); a renamed copy is a new vehicle
-    const query = current ? `?base_version=${name === current.name ? current.latest_version : 0}` : "";
+    // (a YAML file's name is not read here: it goes without)
+    let query = "";
+    if (current && name) query = `?base_version=${name === current.name ? current.latest_version : 0}`;
     try {
       const stored = await api("POST", `/api/vehicles${query}`, { raw: body, type });
       fill(status, h("p", { class: "flag ok", id: "stored" },
@@ -160,7 +170,7 @@ function uploadPanel(current, definition) {
         h("a", { href: `#/vehicles/${encodeURIComponent(stored.name)}/${stored.version}` }, "view it")));
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
-      const placed = showErrors(panel, err);
+      const placed = showErrors(errorRoot, err, { box: errors });
       fill(status, h("p", { class: "flag bad", id: "not-stored" },
         `Not stored: ${err.problems.length || 1} problem(s)${placed ? ", marked at their fields" : ""}. Nothing was changed.`));
     }
