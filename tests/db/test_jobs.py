@@ -5,8 +5,11 @@ from __future__ import annotations
 import pytest
 from sqlalchemy.orm import Session, sessionmaker
 
+from app.core.vehicle import Vehicle
 from app.db.engine import session_scope
-from app.db.repositories import ConflictError, NotFoundError, jobs
+from app.db.repositories import ConflictError, NotFoundError, jobs, tables, vehicles
+from app.jobs.executors import InlineExecutor
+from app.jobs.runner import JobRunner
 
 
 def _new(sessions: sessionmaker[Session], key: str = "k") -> str:
@@ -66,3 +69,29 @@ def test_a_restart_supersedes_the_old_attempt(sessions: sessionmaker[Session]) -
         job = jobs.get(s, job_id)
         assert (job.status, job.message, job.error) == ("failed", "given up", {"message": "given up"})
         assert jobs.unfinished(s) == []
+
+
+def test_non_finite_numbers_are_stored_as_null(sessions: sessionmaker[Session]) -> None:
+    job_id = _new(sessions)
+    with session_scope(sessions) as s:
+        jobs.start(s, job_id, 1)
+        jobs.finish(s, job_id, 1, "succeeded", message="done",
+                    result={"residual_deg": float("nan"), "rows": [1.0, float("inf"), {"x": -float("inf")}]})
+    with session_scope(sessions) as s:
+        assert jobs.get(s, job_id).result == {"residual_deg": None, "rows": [1.0, None, {"x": None}]}
+
+
+def test_a_job_end_to_end_on_this_database(sessions: sessionmaker[Session], database_url: str,
+                                           test_vehicle: Vehicle) -> None:
+    """The worker reaches the database by URL (as a pool process or a Dask worker would)."""
+    with session_scope(sessions) as s:
+        version, _ = vehicles.add_version(s, test_vehicle, source="api", created_by="eng")
+        version_id = version.id
+    runner = JobRunner(InlineExecutor(), sessions, database_url)
+    params = {"vehicle_version_id": version_id, "mode": "paper", "direction_step_deg": 5.0,
+              "refine_tol_deg": 0.1, "t_e_s": None}
+    job, _ = runner.request("table", params, "eng")
+    assert job.status == "succeeded", job.message
+    with session_scope(sessions) as s:
+        table, built_for, _newest = tables.get(s, job.result["table_id"])
+        assert built_for.id == version_id and table.data["mode"] == "paper"
