@@ -45,7 +45,7 @@ export function purge(el) {
  */
 export function compensationChart(el, curves, point, {
   title = "Launcher setting against wind direction", xTitle = "wind from (deg true)", yTitle = "elevation (deg)",
-  y2Title = "azimuth (deg true)",
+  y2Title = "azimuth (deg true)", firingAzimuthDeg = null,
 } = {}) {
   const traces = [];
   curves.forEach((curve, i) => {
@@ -64,12 +64,22 @@ export function compensationChart(el, curves, point, {
     traces.push({ x: [point.direction_deg], y: [point.azimuth_deg], mode: "markers", marker, xaxis: "x2", yaxis: "y2",
       showlegend: false, legendgroup: "point", name: point.label || "operating point" });
   }
+  if (firingAzimuthDeg !== null) {
+    // an invisible trace puts the top axis on the chart
+    traces.push({ x: [0, 360], y: [null, null], xaxis: "x3", yaxis: "y", showlegend: false, hoverinfo: "skip", mode: "lines" });
+  }
   const layout = base(title, {
     xaxis: axis("", { range: [0, 360], dtick: 45, anchor: "y" }),
+    // the same directions labelled as true wind directions for the firing azimuth: the table
+    // is stored against Λ − θw, and θw = Λ − (Λ − θw) only renames the ticks
+    ...(firingAzimuthDeg === null ? {} : { xaxis3: axis(`wind from (deg true), firing toward ${firingAzimuthDeg} deg`, {
+      overlaying: "x", side: "top", anchor: "y", range: [0, 360], tickvals: [0, 45, 90, 135, 180, 225, 270, 315, 360],
+      ticktext: [0, 45, 90, 135, 180, 225, 270, 315, 360].map((rel) => String((((firingAzimuthDeg - rel) % 360) + 360) % 360)),
+      showgrid: false, zeroline: false }) }),
     xaxis2: axis(xTitle, { range: [0, 360], dtick: 45, anchor: "y2", matches: "x" }),
     yaxis: axis(yTitle, { domain: [0.56, 1], anchor: "x" }),
     yaxis2: axis(y2Title, { domain: [0, 0.44], anchor: "x2" }),
-    margin: { l: 80, r: 20, t: 48, b: 56 },
+    margin: { l: 80, r: 20, t: (title ? 40 : 0) + (firingAzimuthDeg === null ? 8 : 56), b: 56 },
   });
   return draw(el, traces, layout);
 }

@@ -155,7 +155,7 @@ async function showTable(detail, id) {
         h("dt", {}, "Unsolved points"), h("dd", {}, String(countUnsolved(data))),
         h("dt", {}, "Settings"), h("dd", {}, Object.entries(data.settings ?? {}).map(([k, v]) => `${k} ${JSON.stringify(v)}`).join(" · ")),
         (data.notes ?? []).length ? [h("dt", {}, "Notes"), h("dd", {}, h("ul", {}, data.notes.map((n) => h("li", {}, n))))] : null),
-      els.fig12),
+      h("h3", {}, "Compensation table (Figure 12)"), els.fig12),
     sens ? h("section", { class: "panel" }, h("h2", {}, "Wind sensitivity (Figure 13)"), els.sens,
       h("p", { id: "sensitivity-summary" }, `t_e ${num(sens.t_e_s, 2)} s, h_e ${num(sens.h_e_m, 0)} m (${num(heightIn(sens.h_e_m, "ft"), 0)} ft), ` +
         `threshold ${num(100 * sens.threshold, 2)} %, gust ${num(sens.gust_speed_m_s, 2)} m/s, ${sens.layers?.weight?.length ?? 0} layers.`))
@@ -181,8 +181,9 @@ function drawFig12(el, data, unit) {
     direction_deg: row.relative_direction_deg, elevation_deg: row.elevation_deg, azimuth_deg: row.azimuth_offset_deg,
   }));
   return compensationChart(el, curves, null, {
-    title: "Compensation table (Figure 12)",
-    xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)", y2Title: "azimuth offset α − Λ (deg)",
+    title: "",
+    xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)", y2Title: "azimuth offset (deg)",
+    firingAzimuthDeg: data.nominal?.azimuth_deg ?? null,
   });
 }
 

@@ -60,7 +60,7 @@ export async function render(main) {
       field("Firing azimuth", els.firing, { name: "firing_azimuth_deg", unit: "deg true", hint: "blank: the table's" }),
       h("div", { class: "field" }, h("label", {}, "Speed units"), els.units)), els.tableInfo),
     h("div", { class: "cols" }, els.form, h("div", {}, els.answer,
-      h("section", { class: "panel" }, els.fig12))),
+      h("section", { class: "panel" }, h("h2", {}, "Compensation table (Figure 12), this wind marked"), els.fig12))),
     h("section", { class: "panel" }, els.weighting),
     els.card);
 
@@ -404,9 +404,10 @@ function drawCharts(els) {
     const point = s ? { direction_deg: s.relative_wind_direction_deg, elevation_deg: s.launcher_elevation_deg,
       azimuth_deg: s.azimuth_offset_deg, label: "this wind" } : null;
     compensationChart(els.fig12, curves, point, {
-      title: "Compensation table (Figure 12), operating point marked",
+      title: "",
       xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)",
-      y2Title: "azimuth offset α − Λ (deg)",
+      y2Title: "azimuth offset (deg)",
+      firingAzimuthDeg: out?.firing_azimuth_deg ?? data.nominal?.azimuth_deg ?? null,
     });
   }
   const layers = out?.weighted_wind?.layers;
