@@ -4,10 +4,16 @@ their units (_deg, _m, _m_s, _s); time stamps are UTC ISO 8601."""
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
+from fastapi import Path, Query
 from pydantic import BaseModel, ConfigDict, Field
 
+#: ids and version numbers are 32-bit integer columns: larger values are refused as input (422)
+MAX_ID = 2**31 - 1
+Id = Annotated[int, Field(ge=1, le=MAX_ID)]
+IdPath = Annotated[int, Path(ge=1, le=MAX_ID)]
+OffsetQuery = Annotated[int, Query(ge=0, le=MAX_ID)]
 Role = Literal["viewer", "operator", "engineer", "admin"]
 JobStatus = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 
@@ -141,7 +147,7 @@ class TableCreate(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     vehicle: str = Field(description="vehicle name")
-    version: int | None = Field(None, ge=1, description="vehicle version (default: the newest)")
+    version: int | None = Field(None, ge=1, le=MAX_ID, description="vehicle version (default: the newest)")
     mode: Literal["paper", "exact"] = Field(description="paper: the note's procedure (7a); exact: "
                                                         "Newton on the full simulation (7b)")
     direction_step_deg: float = Field(5.0, gt=0, le=5, description="wind direction grid step")
@@ -194,9 +200,9 @@ class CompensationCreate(BaseModel):
     """A weighted wind and launcher setting from a table, for layer winds or a stored sounding."""
 
     model_config = ConfigDict(extra="forbid")
-    table_id: int
+    table_id: Id
     layers: list[LayerWindIn] | None = Field(None, min_length=1, max_length=200)
-    sounding_id: int | None = None
+    sounding_id: Id | None = None
     direct: bool = Field(False, description="also solve directly against the measured wind (takes "
                                             "a fraction of a second to seconds)")
     firing_azimuth_deg: float | None = Field(None, ge=0, lt=360,
@@ -223,7 +229,7 @@ class CheckCreate(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     vehicle: str
-    version: int | None = Field(None, ge=1, description="default: the newest")
+    version: int | None = Field(None, ge=1, le=MAX_ID, description="default: the newest")
     elevation_deg: float = Field(ge=0, le=90)
     azimuth_deg: float = Field(ge=0, lt=360)
     firing_azimuth_deg: float | None = Field(None, ge=0, lt=360, description="the desired azimuth "
@@ -232,7 +238,7 @@ class CheckCreate(BaseModel):
     wind_speed: float | None = Field(None, ge=0, description="design wind surface speed, in `units`")
     units: Literal["m/s", "ft/s", "kt"] = "m/s"
     wind_from_deg: float | None = Field(None, ge=0, le=360)
-    sounding_id: int | None = None
+    sounding_id: Id | None = None
     older_method: bool = True
 
 

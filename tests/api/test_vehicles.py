@@ -92,3 +92,10 @@ def test_bundled_vehicles_are_loaded_at_first_start(make_api: Any, tmp_path: Any
     api = make_api(load_bundled_vehicles=True)
     listed = api.get("/api/vehicles").json()
     assert [(v["name"], v["source"], v["version"]) for v in listed] == [("testrocket", "bundled", 1)]
+
+
+def test_names_that_cannot_be_part_of_a_url_are_refused(api: Any, test_vehicle_body: dict[str, Any]) -> None:
+    for name in ("x" * 101, "a/b", " padded"):
+        r = api.post("/api/vehicles", role="engineer", json=test_vehicle_body | {"name": name})
+        assert r.status_code == 422 and r.json()["detail"][0]["field"] == "name", name
+    assert api.get("/api/vehicles").json() == []

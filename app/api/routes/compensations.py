@@ -13,7 +13,7 @@ from sqlalchemy.orm import Session
 
 from app.api.deps import OperatorDep, Principal, SessionDep, StateDep, ViewerDep
 from app.api.routes.soundings import read_stored
-from app.api.schemas import CompensationCreate, CompensationPublic, LayerWindIn
+from app.api.schemas import MAX_ID, CompensationCreate, CompensationPublic, IdPath, LayerWindIn, OffsetQuery
 from app.api.state import AppState
 from app.core.units import speed_to_m_s
 from app.core.wind import LayerWinds, WindProfile
@@ -170,14 +170,15 @@ def _compensate(body: CompensationCreate, principal: Principal, state: AppState,
 
 @router.get("", response_model=list[CompensationPublic])
 def launch_log(_viewer: ViewerDep, session: SessionDep,
-               table_id: Annotated[int | None, Query(description="only this table's entries")] = None,
+               table_id: Annotated[int | None, Query(ge=1, le=MAX_ID,
+                                                     description="only this table's entries")] = None,
                limit: Annotated[int, Query(ge=1, le=500)] = 50,
-               offset: Annotated[int, Query(ge=0)] = 0) -> list[CompensationPublic]:
+               offset: OffsetQuery = 0) -> list[CompensationPublic]:
     """The launch log, newest first: who, when, inputs and outputs."""
     rows = compensations.list_log(session, limit=limit, offset=offset, table_id=table_id)
     return [_public(r) for r in rows]
 
 
 @router.get("/{compensation_id}", response_model=CompensationPublic)
-def get_compensation(compensation_id: int, _viewer: ViewerDep, session: SessionDep) -> CompensationPublic:
+def get_compensation(compensation_id: IdPath, _viewer: ViewerDep, session: SessionDep) -> CompensationPublic:
     return _public(compensations.get(session, compensation_id))

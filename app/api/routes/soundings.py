@@ -9,7 +9,7 @@ from fastapi import APIRouter, Query, Request, Response, status
 from starlette.datastructures import UploadFile
 
 from app.api.deps import OperatorDep, SessionDep, StateDep, ViewerDep
-from app.api.schemas import SoundingCreate, SoundingPublic, SoundingSummary
+from app.api.schemas import IdPath, OffsetQuery, SoundingCreate, SoundingPublic, SoundingSummary
 from app.db.models import SoundingRecord
 from app.db.repositories import soundings
 from app.errors import SoundingError
@@ -87,7 +87,7 @@ async def create_sounding(request: Request, principal: OperatorDep, session: Ses
         if not isinstance(upload, UploadFile):
             raise SoundingError("file", None, "a multipart field 'file' holding the sounding file")
         original = await upload.read()
-        filename = upload.filename or "sounding"
+        filename = (upload.filename or "sounding")[-255:]  # the column's width; the end keeps the suffix
         for key in ("format", "time"):
             value = form.get(key)
             if isinstance(value, str) and value:
@@ -116,19 +116,19 @@ async def create_sounding(request: Request, principal: OperatorDep, session: Ses
 @router.get("", response_model=list[SoundingSummary])
 def list_soundings(_viewer: ViewerDep, session: SessionDep,
                    limit: Annotated[int, Query(ge=1, le=500)] = 50,
-                   offset: Annotated[int, Query(ge=0)] = 0) -> list[SoundingSummary]:
+                   offset: OffsetQuery = 0) -> list[SoundingSummary]:
     """The newest soundings first (without their levels)."""
     return [SoundingSummary.model_validate(r) for r in soundings.list_recent(session, limit, offset)]
 
 
 @router.get("/{sounding_id}", response_model=SoundingPublic)
-def get_sounding(sounding_id: int, _viewer: ViewerDep, session: SessionDep) -> SoundingPublic:
+def get_sounding(sounding_id: IdPath, _viewer: ViewerDep, session: SessionDep) -> SoundingPublic:
     return SoundingPublic.model_validate(soundings.get(session, sounding_id))
 
 
 @router.get("/{sounding_id}/original", response_class=Response,
             responses={200: {"content": {"application/octet-stream": {}}}})
-def get_sounding_original(sounding_id: int, _viewer: ViewerDep, session: SessionDep,
+def get_sounding_original(sounding_id: IdPath, _viewer: ViewerDep, session: SessionDep,
                           _state: StateDep) -> Response:
     """The file exactly as it was uploaded."""
     row = soundings.get(session, sounding_id, with_original=True)

@@ -7,7 +7,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Query, Response, status
 
 from app.api.deps import EngineerDep, SessionDep, StateDep, ViewerDep
-from app.api.schemas import JobAccepted, TableCreate, TablePublic, TableSummary
+from app.api.schemas import IdPath, JobAccepted, OffsetQuery, TableCreate, TablePublic, TableSummary
 from app.db.models import TableRecord, VehicleVersion
 from app.db.repositories import tables, vehicles
 from app.errors import InputError
@@ -67,13 +67,13 @@ def create_table(body: TableCreate, response: Response, principal: EngineerDep, 
 def list_tables(_viewer: ViewerDep, session: SessionDep,
                 vehicle: Annotated[str | None, Query(description="only this vehicle's tables")] = None,
                 limit: Annotated[int, Query(ge=1, le=500)] = 100,
-                offset: Annotated[int, Query(ge=0)] = 0) -> list[TableSummary]:
+                offset: OffsetQuery = 0) -> list[TableSummary]:
     """The newest tables first, each flagged stale when its vehicle has moved on."""
     return [TableSummary(**_summary(*row)) for row in tables.list_tables(session, vehicle, limit, offset)]
 
 
 @router.get("/{table_id}", response_model=TablePublic)
-def get_table(table_id: int, _viewer: ViewerDep, session: SessionDep) -> TablePublic:
+def get_table(table_id: IdPath, _viewer: ViewerDep, session: SessionDep) -> TablePublic:
     row, version, newest = tables.get(session, table_id)
     return TablePublic(**_summary(row, version, newest), data=row.data)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from fastapi import APIRouter, status
 
 from app.api.deps import AdminDep, SessionDep, StateDep
-from app.api.schemas import TokenCreate, TokenCreated, TokenPublic
+from app.api.schemas import IdPath, TokenCreate, TokenCreated, TokenPublic
 from app.db.repositories import ConflictError, tokens
 
 router = APIRouter(prefix="/api/tokens", tags=["tokens"])
@@ -24,7 +24,7 @@ def create_token(body: TokenCreate, _admin: AdminDep, session: SessionDep) -> To
 
 
 @router.delete("/{token_id}", response_model=TokenPublic)
-def revoke_token(token_id: int, admin: AdminDep, state: StateDep, session: SessionDep) -> TokenPublic:
+def revoke_token(token_id: IdPath, admin: AdminDep, state: StateDep, session: SessionDep) -> TokenPublic:
     """Revoke a token; it stops working at once. An admin cannot revoke the token it is using."""
     row = next((t for t in tokens.list_all(session) if t.id == token_id), None)
     if row is not None and row.name == admin.name and row.revoked_at is None:

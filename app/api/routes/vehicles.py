@@ -9,7 +9,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Query, Request, Response, status
 
 from app.api.deps import EngineerDep, SessionDep, ViewerDep
-from app.api.schemas import VehiclePublic, VehicleSummary
+from app.api.schemas import IdPath, VehiclePublic, VehicleSummary
 from app.catalog import read_vehicle_text
 from app.core.vehicle import parse_vehicle
 from app.db.models import VehicleVersion
@@ -52,7 +52,7 @@ def list_vehicles(_viewer: ViewerDep, session: SessionDep) -> list[VehicleSummar
 async def create_vehicle(request: Request, response: Response, principal: EngineerDep,
                          session: SessionDep,
                          base_version: Annotated[int | None, Query(
-                             ge=0, description="the version this edit was made on (0 for a new "
+                             ge=0, le=2**31 - 1, description="the version this edit was made on (0 for a new "
                                                "vehicle); 409 if the vehicle has moved on")] = None,
                          ) -> VehiclePublic:
     """Store a vehicle definition as a new version (its name is the `name` field)."""
@@ -73,6 +73,9 @@ async def create_vehicle(request: Request, response: Response, principal: Engine
         if not isinstance(data, dict):
             raise VehicleError("body", type(data).__name__, "a JSON object with the vehicle's fields")
         vehicle = parse_vehicle(data)
+    if not 1 <= len(vehicle.name) <= 100 or vehicle.name.strip() != vehicle.name or "/" in vehicle.name:
+        raise VehicleError("name", vehicle.name, "1 to 100 characters, no '/' and no leading or "
+                           "trailing spaces (it is part of the vehicle's URL)")
     row, created = vehicles.add_version(session, vehicle, source="api", created_by=principal.name,
                                         base_version=base_version)
     if not created:
@@ -89,7 +92,7 @@ def get_vehicle(name: str, _viewer: ViewerDep, session: SessionDep) -> VehiclePu
 
 
 @router.get("/{name}/versions/{version}", response_model=VehiclePublic)
-def get_vehicle_version(name: str, version: int, _viewer: ViewerDep, session: SessionDep) -> VehiclePublic:
+def get_vehicle_version(name: str, version: IdPath, _viewer: ViewerDep, session: SessionDep) -> VehiclePublic:
     """One version, as stored when it was made."""
     row = vehicles.get_version(session, name, version)
     return _public(row, vehicles.version_numbers(session, name))
