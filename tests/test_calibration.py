@@ -18,7 +18,6 @@ from app.calibration import (
     calibrate,
     evaluate,
     parse_fit,
-    read_runs_csv,
     residuals,
 )
 from app.catalog import load_vehicle
@@ -26,6 +25,7 @@ from app.cli import cli
 from app.core.flight import simulate
 from app.core.vehicle import Vehicle
 from app.errors import InputError
+from app.method.runs import parse_runs
 
 # C_N and the cp position both set the restoring moment: fitting both makes a long, flat valley
 # that costs hundreds of evaluations, so the cp is recovered with the pitch damping instead
@@ -62,7 +62,7 @@ def truth_runs_csv(truth_vehicle: Vehicle) -> str:
 
 def test_known_parameters_are_recovered_from_runs_flown_with_them(test_vehicle: Vehicle,
                                                                    truth_runs_csv: str) -> None:
-    runs = read_runs_csv(truth_runs_csv)
+    runs = parse_runs(truth_runs_csv)
     fits = [parse_fit(f"{name}={lo}:{hi}") for name, (lo, hi) in BOUNDS.items()]
     # the synthetic vehicle as given is the perturbed start: scale 1, no cp shift, 6 m rail
     start = {f.parameter.name: f.parameter.read(test_vehicle) for f in fits}
@@ -76,7 +76,7 @@ def test_known_parameters_are_recovered_from_runs_flown_with_them(test_vehicle: 
 
 
 def test_a_centre_of_pressure_shift_is_recovered(test_vehicle: Vehicle) -> None:
-    runs = read_runs_csv(runs_csv_of(apply_parameters(test_vehicle, {"cp_shift_m": 0.12})))
+    runs = parse_runs(runs_csv_of(apply_parameters(test_vehicle, {"cp_shift_m": 0.12})))
     result = calibrate(test_vehicle, runs, [parse_fit("cp_shift_m=-0.4:0.4")])
     assert result.values_after["cp_shift_m"] == pytest.approx(0.12, abs=1e-3)
 
@@ -84,7 +84,7 @@ def test_a_centre_of_pressure_shift_is_recovered(test_vehicle: Vehicle) -> None:
 def test_the_calibrated_vehicle_flies_the_reference_runs(test_vehicle: Vehicle,
                                                          truth_vehicle: Vehicle,
                                                          truth_runs_csv: str) -> None:
-    runs = read_runs_csv(truth_runs_csv)
+    runs = parse_runs(truth_runs_csv)
     assert np.max(np.abs(residuals(runs, evaluate(truth_vehicle, runs)))) < 1e-5
     assert np.max(np.abs(residuals(runs, evaluate(test_vehicle, runs)))) > 0.5
 
@@ -92,7 +92,7 @@ def test_the_calibrated_vehicle_flies_the_reference_runs(test_vehicle: Vehicle,
 def test_sensitivity_share_agrees_with_the_method_s_gust_runs(test_vehicle: Vehicle) -> None:
     from app.method.sensitivity import sensitivity_analysis
 
-    runs = read_runs_csv("launch_elevation_deg,psi_w_deg,profile_m_s,gamma_p_te_deg\n80,0,0,70\n")
+    runs = parse_runs("launch_elevation_deg,psi_w_deg,profile_m_s,gamma_p_te_deg\n80,0,0,70\n")
     altitude_m = 300.0
     ev = evaluate(test_vehicle, runs, SensitivityShare(altitude_m, 0.5))
     s = sensitivity_analysis(test_vehicle, n_altitudes=60)
@@ -103,7 +103,7 @@ def test_sensitivity_share_agrees_with_the_method_s_gust_runs(test_vehicle: Vehi
 
 
 def test_constraints_enter_the_residuals_in_tolerances(test_vehicle: Vehicle) -> None:
-    runs = read_runs_csv("launch_elevation_deg,psi_w_deg,profile_m_s,gamma_p_te_deg\n80,0,0,70\n")
+    runs = parse_runs("launch_elevation_deg,psi_w_deg,profile_m_s,gamma_p_te_deg\n80,0,0,70\n")
     ev = evaluate(test_vehicle, runs, SensitivityShare(300.0, 0.5, 0.05))
     r = residuals(runs, ev, SensitivityShare(300.0, 0.5, 0.05),
                   AltitudeAtTe(ev.nominal_altitude_m + 100.0, 50.0))
@@ -120,9 +120,9 @@ def test_bad_fits_and_bad_runs_name_the_field() -> None:
     with pytest.raises(InputError, match="LOW:HIGH"):
         parse_fit("normal_force_scale=1")
     with pytest.raises(InputError, match="psi_w_deg"):
-        read_runs_csv("launch_elevation_deg,profile_ft_s,gamma_p_te_deg\n78,10,60\n")
+        parse_runs("launch_elevation_deg,profile_ft_s,gamma_p_te_deg\n78,10,60\n")
     with pytest.raises(InputError, match="row 1 psi_w_deg"):
-        read_runs_csv("launch_elevation_deg,psi_w_deg,profile_ft_s,gamma_p_te_deg\n78,x,10,60\n")
+        parse_runs("launch_elevation_deg,psi_w_deg,profile_ft_s,gamma_p_te_deg\n78,x,10,60\n")
     assert set(TRUTH) <= set(PARAMETERS)
 
 

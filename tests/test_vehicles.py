@@ -7,11 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.calibration import evaluate, plausibility, read_runs_file, rms_max
+from app.calibration import evaluate, plausibility, rms_max
 from app.catalog import load_vehicle
 from app.core.flight import simulate
 from app.core.units import FT, G0, LBF
 from app.core.vehicle import Vehicle
+from app.method.runs import read_runs_file
 
 SHOTPUT_FACTS = {"launch_g": 11.9, "burnout_s": 32.5, "t_e_s": 25.0, "h_e_ft": 42_000.0,
                  "gamma_p_te_deg": 67.3, "elevation_deg": 78.0, "azimuth_deg": 90.0,

@@ -15,13 +15,11 @@ from app.calibration import (
     AltitudeAtTe,
     CalibrationResult,
     Evaluation,
-    RunSet,
     SensitivityShare,
     calibrate,
     evaluate,
     parse_fit,
     plausibility,
-    read_runs_file,
     rms_max,
 )
 from app.catalog import REPO_ROOT, load_vehicle
@@ -30,6 +28,7 @@ from app.cli.common import print_json, reports_errors
 from app.core.units import FT, LENGTH_UNITS, SPEED_UNITS
 from app.core.vehicle import Vehicle, from_si
 from app.errors import InputError
+from app.method.runs import RunSet, read_runs_file
 
 reproduce_cli = typer.Typer(help="Reproduce the note's published results.", no_args_is_help=True)
 cli.add_typer(reproduce_cli, name="reproduce")

@@ -15,8 +15,6 @@ so at epsilon_0 it passes through every run and at the other elevations through 
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,10 +32,10 @@ from app.method.interpolate import pchip, psi_curve
 from app.method.nominal import Nominal
 from app.method.progress import CancelFn, ProgressFn, Reporter
 from app.method.refine import HalfRow, refine_rows
+from app.method.runs import parse_runs, read_runs_file
 from app.method.table import STATUS_OUTSIDE_LIMITS, CompensationTable, TableRow, mirrored_row
 
 RUN_COLUMNS = ("launch_elevation_deg", "psi_w_deg", "gamma_p_te_deg", "gamma_y_prime_te_deg")
-_SPEED_COLUMNS = {"profile_ft_s": "ft/s", "profile_m_s": "m/s", "profile_kt": "kt"}
 
 
 @dataclass(frozen=True)
@@ -70,39 +68,25 @@ class Runs:
 
 
 def read_runs_csv(path_or_text: str | Path) -> Runs:
-    """Read a runs CSV shaped like the note's Table I ('#' lines are comments).
+    """Read a runs CSV shaped like the note's Table I (a path, or the CSV text itself).
 
-    Columns: launch_elevation_deg, psi_w_deg, one of profile_ft_s / profile_m_s / profile_kt,
-    gamma_p_te_deg, gamma_y_prime_te_deg (a 'run' column and others are ignored).
+    The note's mode needs both targets of every run, so blanks are refused here.
     """
-    path = Path(path_or_text) if not str(path_or_text).count("\n") else None
-    if path is not None and not path.is_file():
-        raise InputError("--from-runs", str(path), "an existing CSV file of runs")
-    text = path.read_text() if path is not None else str(path_or_text)
-    source = str(path) if path is not None else "runs"
-    lines = [(n, line) for n, line in enumerate(text.splitlines(), 1)
-             if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise InputError(source, "no data", "a header line and one line per run")
-    reader = csv.DictReader(io.StringIO("\n".join(line for _, line in lines)))
-    header = [h.strip() for h in (reader.fieldnames or [])]
-    missing = [c for c in RUN_COLUMNS if c not in header]
-    speed_col = next((c for c in _SPEED_COLUMNS if c in header), None)
-    if missing or speed_col is None:
-        raise InputError(f"{source}: header", header,
-                         f"columns {', '.join(RUN_COLUMNS)} and one of {', '.join(_SPEED_COLUMNS)}")
-    values: dict[str, list[float]] = {c: [] for c in (*RUN_COLUMNS, speed_col)}
-    for (line_no, _), row in zip(lines[1:], reader, strict=True):
-        for c in values:
-            raw = (row.get(c) or "").strip()
-            try:
-                values[c].append(float(raw))
-            except ValueError:
-                raise InputError(f"{source}: line {line_no}, {c}", raw, "a number") from None
-    speed = np.array(values[speed_col]) * SPEED_UNITS[_SPEED_COLUMNS[speed_col]]
-    return Runs(np.array(values["launch_elevation_deg"]), np.array(values["psi_w_deg"]), speed,
-                np.array(values["gamma_p_te_deg"]), np.array(values["gamma_y_prime_te_deg"]),
-                source)
+    text = str(path_or_text)
+    if "\n" in text:
+        run_set = parse_runs(text)
+    else:
+        if not Path(text).is_file():
+            raise InputError("--from-runs", text, "an existing CSV file of runs")
+        run_set = read_runs_file(text)
+    for name, values in (("gamma_p_te_deg", run_set.gamma_p_deg),
+                         ("gamma_y_prime_te_deg", run_set.gamma_y_prime_deg)):
+        blank = np.flatnonzero(~np.isfinite(values))
+        if blank.size:
+            raise InputError(f"runs row {blank[0] + 1} {name}", "blank",
+                             "a number: the note's mode needs both angles of every run")
+    return Runs(run_set.elevation_deg, run_set.psi_w_deg, run_set.profile_m_s,
+                run_set.gamma_p_deg, run_set.gamma_y_prime_deg, text if "\n" not in text else "runs")
 
 
 class PaperCurves:

@@ -112,11 +112,11 @@ def test_cross_winds_turn_the_launcher_into_the_wind(table1, shotput_nominal) ->
 def test_runs_csv_errors_name_the_field(tmp_path: Path) -> None:
     bad = tmp_path / "runs.csv"
     bad.write_text("launch_elevation_deg,psi_w_deg,profile_ft_s,gamma_p_te_deg\n78,0,0,67.3\n")
-    with pytest.raises(InputError, match="gamma_y_prime_te_deg"):
+    with pytest.raises(InputError, match="row 1 gamma_y_prime_te_deg"):
         read_runs_csv(bad)
     bad.write_text("launch_elevation_deg,psi_w_deg,profile_ft_s,gamma_p_te_deg,"
                    "gamma_y_prime_te_deg\n78,0,x,67.3,0\n")
-    with pytest.raises(InputError, match="line 2, profile_ft_s"):
+    with pytest.raises(InputError, match="row 1 profile_ft_s"):
         read_runs_csv(bad)
     with pytest.raises(InputError, match="existing CSV"):
         read_runs_csv(tmp_path / "missing.csv")
