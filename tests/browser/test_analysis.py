@@ -94,3 +94,20 @@ def test_check_a_setting_through_a_design_wind(console) -> None:
     assert float(shown[3]) == pytest.approx(check["delta_azimuth_deg"], abs=0.0006)
     assert page.locator("#check-table tbody tr").count() == 2  # the older method beside it
     console.shot("analysis-check")
+
+
+def test_a_running_build_can_be_cancelled(console) -> None:
+    page = console.page
+    console.sign_in("engineer")
+    console.open("analysis", "analysis")
+    page.select_option("#build-mode", "exact")
+    page.fill("#build-step", "1")  # 181 directions a speed: long enough to cancel
+    page.fill("#build-tol", "0.001")
+    page.click("#build")
+    page.wait_for_selector("#build-cancel:visible")
+    page.wait_for_selector("#build-progress[data-status='running']")
+    page.click("#build-cancel")
+    page.wait_for_selector("#build-failed", timeout=120_000)
+    assert "cancelled" in page.inner_text("#build-status")
+    assert page.get_attribute("#build-progress", "data-status") == "cancelled"
+    console.shot("analysis-build-cancelled")

@@ -98,7 +98,8 @@ function buildPanel(vehicles, onBuilt) {
         h("a", { href: "#/countdown" }, "Use it in the countdown")));
       await onBuilt(tableId);
     } catch (err) {
-      if (err instanceof ApiError && err.problems.length) showErrors(form, err);
+      // problems that name a field go to it; the rest is said once, below the bar
+      if (err instanceof ApiError && err.problems.some((p) => p.field)) showErrors(form, err);
       fill(status, h("p", { class: "flag bad", id: "build-failed" }, `Not built: ${err.message}`));
     } finally {
       build.disabled = false;
