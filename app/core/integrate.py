@@ -250,6 +250,19 @@ def fly_one(tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: n
     info[5] = steps
 
 
+@jit
+def _fly_index(veh: PackedVehicle, atm: AtmosphereTable, i: int, elevation_rad: np.ndarray,
+               azimuth_rad: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
+               w_count: np.ndarray, out_times: np.ndarray, rtol: float, h_max: float,
+               max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
+               info: np.ndarray) -> None:
+    """Trajectory i of a batch: unpack the tuples once, then fly it with plain arrays."""
+    fly_one(veh.time_table, veh.mach, veh.incidence_rad, veh.aero, veh.damping, veh.params,
+            veh.breakpoints_s, atm.grid, atm.table, elevation_rad[i], azimuth_rad[i], w_alt[i],
+            w_n[i], w_e[i], w_count[i], out_times, rtol, h_max, max_steps, out_state[i],
+            out_diag[i], info[i])
+
+
 @jit(parallel=True)
 def fly_batch(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarray,
               azimuth_rad: np.ndarray, w_alt: np.ndarray, w_n: np.ndarray, w_e: np.ndarray,
@@ -257,13 +270,9 @@ def fly_batch(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarra
               max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
               info: np.ndarray) -> None:
     """Fly n trajectories in parallel on numba's thread pool (arrays: see the module docstring)."""
-    tt, mach_grid, eta_grid, aero = veh.time_table, veh.mach, veh.incidence_rad, veh.aero
-    damping, params, breakpoints = veh.damping, veh.params, veh.breakpoints_s
-    atm_grid, atm_table = atm.grid, atm.table
     for i in prange(elevation_rad.shape[0]):
-        fly_one(tt, mach_grid, eta_grid, aero, damping, params, breakpoints, atm_grid, atm_table,
-                elevation_rad[i], azimuth_rad[i], w_alt[i], w_n[i], w_e[i], w_count[i],
-                out_times, rtol, h_max, max_steps, out_state[i], out_diag[i], info[i])
+        _fly_index(veh, atm, i, elevation_rad, azimuth_rad, w_alt, w_n, w_e, w_count, out_times,
+                   rtol, h_max, max_steps, out_state, out_diag, info)
 
 
 # A separate function, not a second jit of fly_batch's: numba's disk cache keys compiled code by
@@ -275,10 +284,6 @@ def fly_serial(veh: PackedVehicle, atm: AtmosphereTable, elevation_rad: np.ndarr
                max_steps: int, out_state: np.ndarray, out_diag: np.ndarray,
                info: np.ndarray) -> None:
     """fly_batch on the calling thread: for a few trajectories, where waking the pool costs more."""
-    tt, mach_grid, eta_grid, aero = veh.time_table, veh.mach, veh.incidence_rad, veh.aero
-    damping, params, breakpoints = veh.damping, veh.params, veh.breakpoints_s
-    atm_grid, atm_table = atm.grid, atm.table
     for i in range(elevation_rad.shape[0]):
-        fly_one(tt, mach_grid, eta_grid, aero, damping, params, breakpoints, atm_grid, atm_table,
-                elevation_rad[i], azimuth_rad[i], w_alt[i], w_n[i], w_e[i], w_count[i],
-                out_times, rtol, h_max, max_steps, out_state[i], out_diag[i], info[i])
+        _fly_index(veh, atm, i, elevation_rad, azimuth_rad, w_alt, w_n, w_e, w_count, out_times,
+                   rtol, h_max, max_steps, out_state, out_diag, info)
