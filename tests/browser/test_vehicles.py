@@ -18,7 +18,7 @@ def test_vehicle_list_and_view(console) -> None:
     console.shot("vehicles-list")
     console.page.click("#vehicle-list a:text('testrocket')")
     console.wait_ready("vehicles")
-    for chart in ("cn", "ca", "xcp", "cmq", "mass", "thrust", "cg", "inertia"):
+    for chart in ("cn", "ca", "xcp", "cmq", "mass", "thrust", "cg", "inertia", "design-shape"):
         console.page.wait_for_selector(f"#chart-{chart}[data-drawn='true']")
     facts = console.page.inner_text("#vehicle-facts")
     assert "rail" in facts and "m²" in facts

@@ -61,6 +61,7 @@ function buildPanel(vehicles, onBuilt) {
     h("div", { class: "form-errors", hidden: true }),
     h("div", { style: "margin-top:0.75rem" }, bar.element), status);
   showMode();
+  bar.element.hidden = true; // until there is a job to follow
   let jobId = null;
   cancel.addEventListener("click", async () => {
     if (!jobId) return;
@@ -70,6 +71,7 @@ function buildPanel(vehicles, onBuilt) {
     event.preventDefault();
     clearErrors(form);
     fill(status);
+    bar.element.hidden = false;
     bar.set(0, "submitting…");
     // values go as typed: the service refuses what is not a number, at its field
     const body = { vehicle: vehicle.value, mode: mode.value, direction_step_deg: numberOrText(step.value.trim()),

@@ -38,6 +38,7 @@ async function renderVehicle(main, name, version) {
     cn: h("div", { id: "chart-cn" }), ca: h("div", { id: "chart-ca" }), xcp: h("div", { id: "chart-xcp" }),
     cmq: h("div", { id: "chart-cmq" }), mass: h("div", { id: "chart-mass" }), thrust: h("div", { id: "chart-thrust" }),
     cg: h("div", { id: "chart-cg" }), inertia: h("div", { id: "chart-inertia" }),
+    shape: h("div", { id: "chart-design-shape" }),
   };
   put(main,
     h("div", { class: "row" }, h("h1", { style: "flex:1" }, h("a", { href: "#/vehicles" }, "Vehicles"), ` / ${v.name}`), versionSelect),
@@ -46,9 +47,17 @@ async function renderVehicle(main, name, version) {
       charts.cn, charts.ca, charts.xcp, charts.cmq)),
     h("section", { class: "panel" }, h("h2", {}, "Mass and thrust against time"), h("div", { class: "charts" },
       charts.mass, charts.thrust, charts.cg, charts.inertia)),
+    h("section", { class: "panel" }, h("h2", {}, "Design wind profiles"), h("div", { class: "charts" }, charts.shape,
+      h("p", {}, "The design profiles are this shape times their surface speed: ",
+        d.wind_analysis.design_profile.speeds.map((v) => `${num(v, 2)} m/s`).join(", "),
+        d.wind_analysis.design_profile.cut_altitude ? `; zero above ${num(d.wind_analysis.design_profile.cut_altitude, 0)} m.`
+          : "; cut at h_e from the sensitivity analysis."))),
     ...(can("upload_vehicle") ? [uploadPanel(v, d)] : []));
   drawAero(charts, d.aerodynamics, d.reference_length);
   drawMass(charts, d.stages);
+  const dp = d.wind_analysis.design_profile;
+  lineChart(charts.shape, [{ label: "s(h)", x: dp.factor, y: dp.altitude, mode: "lines+markers" }],
+    { title: "Shape of the design profiles s(h) (s = 1 at the surface)", x: "s (–)", y: "height above the launcher (m)" });
 }
 
 function facts(v) {
