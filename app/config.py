@@ -42,6 +42,8 @@ class Settings(BaseSettings):
     recovery: Literal["resume", "fail"] = "resume"
     #: how many times a job interrupted by restarts is started again before it is failed
     max_job_attempts: int = 3
+    #: a running job whose worker reports nothing for this long is failed as lost (s)
+    job_stall_s: float = 600.0
     #: the longest a direct solve may take inside a POST /api/compensations before it answers 202
     direct_wait_s: float = 60.0
     #: how long a checked bearer token is trusted without asking the database again (s)

@@ -59,8 +59,9 @@ def start_state(settings: Settings) -> AppState:
             if added:
                 log.info("bundled vehicles stored: %s", ", ".join(added))
     runner = JobRunner(make_executor(settings), sessions, url, recovery=settings.recovery,
-                       max_attempts=settings.max_job_attempts)
+                       max_attempts=settings.max_job_attempts, stall_s=settings.job_stall_s)
     runner.recover()
+    runner.start_watchdog()
     return AppState(settings=settings, engine=engine, sessions=sessions, runner=runner, database_url=url)
 
 

@@ -7,6 +7,7 @@ import hashlib
 import json
 import logging
 import threading
+from datetime import UTC, datetime, timedelta
 from typing import Any
 
 from sqlalchemy.orm import Session, sessionmaker
@@ -28,7 +29,7 @@ def request_key(kind: str, params: dict[str, Any]) -> str:
 
 class JobRunner:
     def __init__(self, executor: Executor, sessions: sessionmaker[Session], database_url: str, *,
-                 recovery: str = "resume", max_attempts: int = 3):
+                 recovery: str = "resume", max_attempts: int = 3, stall_s: float = 600.0):
         self.executor = executor
         self.sessions = sessions
         self.database_url = database_url
@@ -37,6 +38,9 @@ class JobRunner:
         self._futures: dict[str, JobFuture] = {}
         self._lock = threading.Lock()
         self._stopping = False
+        self.stall_s = stall_s
+        self._watchdog: threading.Thread | None = None
+        self._wake = threading.Event()
 
     def request(self, kind: str, params: dict[str, Any], created_by: str) -> tuple[JobRecord, bool]:
         """A job for this request: the queued or running identical one (reused=True) or a new one."""
@@ -123,7 +127,31 @@ class JobRunner:
             log.warning("job %s %s after restart", job_id, action)
         return actions
 
+    def fail_stalled(self) -> list[str]:
+        """Fail running jobs that have reported nothing for stall_s (their worker is gone)."""
+        since = datetime.now(UTC) - timedelta(seconds=self.stall_s)
+        reason = (f"the worker stopped reporting (nothing for {self.stall_s:.0f} s): it was lost; "
+                  "submit the job again")
+        with session_scope(self.sessions) as session:
+            stalled = jobs.fail_stalled(session, since, reason)
+        for job_id in stalled:
+            log.error("job %s: %s", job_id, reason)
+        return stalled
+
+    def start_watchdog(self, interval_s: float = 30.0) -> None:
+        """Check for stalled jobs every interval_s in a daemon thread, until shutdown."""
+        def watch() -> None:
+            while not self._wake.wait(interval_s):
+                try:
+                    self.fail_stalled()
+                except Exception:  # a database hiccup must not end the watchdog
+                    log.exception("stalled-job check failed")
+
+        self._watchdog = threading.Thread(target=watch, name="windcomp-job-watchdog", daemon=True)
+        self._watchdog.start()
+
     def shutdown(self) -> None:
         """Stop the executor; jobs still running stay so in the database for the next start."""
         self._stopping = True
+        self._wake.set()
         self.executor.shutdown()

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from datetime import timedelta
+
 import pytest
 from sqlalchemy.orm import Session, sessionmaker
 
 from app.core.vehicle import Vehicle
 from app.db.engine import session_scope
+from app.db.models import JobRecord, utcnow
 from app.db.repositories import ConflictError, NotFoundError, jobs, tables, vehicles
 from app.jobs.executors import InlineExecutor
 from app.jobs.runner import JobRunner
@@ -22,7 +25,8 @@ def test_life_cycle_and_reuse_lookup(sessions: sessionmaker[Session]) -> None:
     with session_scope(sessions) as s:
         assert jobs.find_active(s, "k").id == job_id
         assert jobs.start(s, job_id, 1)
-        assert not jobs.start(s, job_id, 1)  # only once
+        assert jobs.start(s, job_id, 1)  # the same attempt again: a scheduler's retry takes over
+        assert not jobs.start(s, job_id, 2)  # another attempt does not
         assert jobs.report(s, job_id, 1, 0.5, "half")
         assert jobs.still_wanted(s, job_id, 1)
         assert jobs.finish(s, job_id, 1, "succeeded", message="done", result={"x": 1})
@@ -95,3 +99,15 @@ def test_a_job_end_to_end_on_this_database(sessions: sessionmaker[Session], data
     with session_scope(sessions) as s:
         table, built_for, _newest = tables.get(s, job.result["table_id"])
         assert built_for.id == version_id and table.data["mode"] == "paper"
+
+
+def test_stalled_running_jobs_are_failed(sessions: sessionmaker[Session]) -> None:
+    quiet, busy, waiting = _new(sessions, "a"), _new(sessions, "b"), _new(sessions, "c")
+    with session_scope(sessions) as s:
+        jobs.start(s, quiet, 1)
+        jobs.start(s, busy, 1)
+        s.get(JobRecord, quiet).heartbeat_at = utcnow() - timedelta(minutes=30)
+    with session_scope(sessions) as s:
+        assert jobs.fail_stalled(s, utcnow() - timedelta(minutes=10), "lost") == [quiet]
+    with session_scope(sessions) as s:
+        assert [jobs.get(s, j).status for j in (quiet, busy, waiting)] == ["failed", "running", "queued"]

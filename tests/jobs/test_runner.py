@@ -75,3 +75,11 @@ def test_restart_with_recovery_fail_fails_with_a_reason(job_db: JobDatabase) -> 
     row = job_db.job(job_id)
     assert row.status in FINISHED and row.status == "failed"
     assert "restarted while the job was running" in row.message
+
+
+def test_the_watchdog_fails_a_job_whose_worker_went_silent(job_db: JobDatabase) -> None:
+    job_id = _interrupted(job_db, "running")
+    runner = JobRunner(InlineExecutor(), job_db.sessions, job_db.url, stall_s=0.0)
+    assert runner.fail_stalled() == [job_id]
+    row = job_db.job(job_id)
+    assert row.status == "failed" and "stopped reporting" in row.message

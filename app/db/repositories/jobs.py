@@ -8,6 +8,7 @@ stops instead of overwriting the new run's state.
 from __future__ import annotations
 
 import uuid
+from datetime import datetime
 from typing import Any
 
 from sqlalchemy import select, update
@@ -56,11 +57,14 @@ def unfinished(session: Session) -> list[JobRecord]:
 
 
 def start(session: Session, job_id: str, attempt: int) -> bool:
-    """queued -> running for this attempt; False if the job was cancelled or superseded meanwhile."""
+    """queued -> running for this attempt; False if the job was cancelled or superseded meanwhile.
+
+    A job already running under the same attempt is taken over: that is a scheduler (Dask) running
+    the task again after losing the worker that had it."""
     now = utcnow()
     result = session.execute(
         update(JobRecord).where(JobRecord.id == job_id, JobRecord.attempt == attempt,
-                                JobRecord.status == "queued")
+                                JobRecord.status.in_(ACTIVE))
         .values(status="running", started_at=now, heartbeat_at=now, message="started"))
     return result.rowcount == 1
 
@@ -124,3 +128,12 @@ def fail(session: Session, job_id: str, reason: str) -> None:
     session.execute(update(JobRecord).where(JobRecord.id == job_id, JobRecord.status.in_(ACTIVE))
                     .values(status="failed", message=reason[:500], finished_at=utcnow(),
                             error={"message": reason}))
+
+
+def fail_stalled(session: Session, older_than: datetime, reason: str) -> list[str]:
+    """Fail running jobs whose worker has not reported since `older_than` (a lost worker)."""
+    stmt = select(JobRecord.id).where(JobRecord.status == "running", JobRecord.heartbeat_at < older_than)
+    stalled = list(session.scalars(stmt))
+    for job_id in stalled:
+        fail(session, job_id, reason)
+    return stalled
