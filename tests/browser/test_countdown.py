@@ -165,6 +165,7 @@ def test_upload_a_sounding(console, table_id: int, reference_dir: Path) -> None:
     page.wait_for_selector("#sounding-summary")
     summary = page.inner_text("#sounding-summary")
     assert "wyoming" in summary.lower()
+    page.wait_for_selector("#chart-sounding-speed[data-drawn='true']")
     page.check("#direct")
     page.click("#compute")
     page.wait_for_selector("#logged")

@@ -27,6 +27,10 @@ def test_launch_log_lists_and_searches(console, paper_table_id: int) -> None:
     page.wait_for_function(f"!document.querySelector(\"#log-table tr[data-id='{first}']\")")
     assert page.locator(f"#log-table tr[data-id='{strong}']").count() == 1
     assert "matching" in page.inner_text("#log-count")
+    page.click(f"#log-table tr[data-id='{strong}']")
+    detail = page.inner_text(f"#log-table tr[data-detail-of='{strong}']")
+    assert "20 layer winds as typed" in detail and "80 ft/s from 200" in detail
+    console.shot("launch-log-entry")
     page.select_option("#log-units", "m/s")
     assert "m/s" in page.inner_text("#log-table thead")
     console.shot("launch-log-search")

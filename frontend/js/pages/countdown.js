@@ -3,7 +3,7 @@
 // directly against the measured wind, and logs the computation. This page shows its answer.
 
 import { ApiError, api, get } from "../api.js";
-import { compensationChart, purge, weightingChart } from "../charts.js";
+import { compensationChart, lineChart, purge, weightingChart } from "../charts.js";
 import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
 import { LayerGrid } from "../grid.js";
 import { followJob } from "../jobs.js";
@@ -173,6 +173,22 @@ function renderSoundingBox(els) {
   const time = h("input", { type: "text", id: "sounding-time", size: 16 });
   const upload = h("button", { type: "button", id: "upload-sounding" }, "Upload sounding");
   const info = h("div", { id: "sounding-info" });
+  // a sounding uploaded before (by anyone) can be used again without a new upload
+  const stored = h("select", { id: "stored-sounding" }, h("option", { value: "" }, "– choose –"));
+  get("/api/soundings", { limit: 50 }).then((list) => {
+    stored.append(...listOf(list, "soundings").map((x) => h("option", { value: x.id },
+      `#${x.id} ${x.filename} (${x.format}, ${when(x.created_at)} by ${x.created_by})`)));
+  }).catch((err) => stored.append(h("option", { value: "", disabled: true }, `unavailable: ${err.message}`)));
+  stored.addEventListener("change", async () => {
+    clearErrors(els.soundingBox);
+    if (!stored.value) return;
+    try {
+      state.sounding = await get(`/api/soundings/${encodeURIComponent(stored.value)}`);
+      renderSoundingInfo(info);
+    } catch (err) {
+      showErrors(els.soundingBox, err);
+    }
+  });
   upload.addEventListener("click", async () => {
     clearErrors(els.soundingBox);
     if (!file.files.length) {
@@ -204,12 +220,15 @@ function renderSoundingBox(els) {
       field("Format", format, { name: "format" }),
       field("Release time", time, { name: "time", hint: "for files holding several soundings" }),
       upload),
+    h("div", { class: "row" }, field("or a stored sounding", stored, { name: "sounding_id" })),
     h("div", { class: "form-errors", hidden: true }),
     info);
 }
 
 function renderSoundingInfo(info) {
   const s = state.sounding;
+  const speedChart = h("div", { id: "chart-sounding-speed" });
+  const directionChart = h("div", { id: "chart-sounding-direction" });
   const p = s.profile ?? {};
   const warnings = s.warnings ?? [];
   fill(info, 
@@ -221,7 +240,16 @@ function renderSoundingInfo(info) {
         ? ` · launcher at ${num(p.launcher_elevation_m, 0)} m above MSL` : ""),
     warnings.length
       ? h("ul", { class: "warnings", id: "sounding-warnings" }, warnings.map((w) => h("li", {}, warningText(w))))
-      : h("p", { class: "muted" }, "No warnings."));
+      : h("p", { class: "muted" }, "No warnings."),
+    h("div", { class: "charts" }, speedChart, directionChart));
+  // the levels as the service parsed them, for the operator to look at before computing
+  const heightUnit = heightUnitFor(state.unit);
+  const levels = (p.levels ?? []).filter((l) => l.speed_m_s !== null && l.from_deg !== null && l.altitude_m !== null);
+  const y = levels.map((l) => heightIn(l.altitude_m, heightUnit));
+  lineChart(speedChart, [{ label: "speed", x: levels.map((l) => inUnit(l.speed_m_s)), y, mode: "lines+markers" }],
+    { title: "Sounding: wind speed", x: `speed (${state.unit})`, y: `height above the launcher (${heightUnit})` });
+  lineChart(directionChart, [{ label: "from", x: levels.map((l) => l.from_deg), y, mode: "markers" }],
+    { title: "Sounding: wind direction", x: "from (deg true)", y: `height above the launcher (${heightUnit})` });
 }
 
 function warningText(w) {

@@ -43,7 +43,8 @@ function row(entry, unit) {
   const s = out.setting ?? {};
   const direct = out.direct;
   const source = entry.sounding_id ? `sounding #${entry.sounding_id}` : `${entry.inputs?.layers?.length ?? 0} layer winds`;
-  return h("tr", { dataset: { id: entry.id } },
+  return h("tr", { dataset: { id: entry.id }, class: "clickable", title: "show the whole entry",
+    onclick: (event) => toggleDetail(event.currentTarget, entry, unit) },
     h("td", { class: "num" }, String(entry.id)),
     h("td", {}, when(entry.created_at)),
     h("td", {}, entry.created_by),
@@ -57,4 +58,27 @@ function row(entry, unit) {
     h("td", { class: "num" }, direct?.difference_elevation_deg !== undefined
       ? `${num(direct.difference_elevation_deg, 2)} / ${num(direct.difference_azimuth_deg, 2)}` : direct ? direct.status : "–"),
     h("td", {}, (out.flags ?? []).length ? out.flags.map((f) => h("span", { class: "tag bad" }, f.replaceAll("_", " "), " ")) : "none"));
+}
+
+// The whole entry under its row: the winds as typed, the warnings, the direct solve.
+function toggleDetail(tr, entry, unit) {
+  const next = tr.nextElementSibling;
+  if (next?.classList.contains("detail")) { next.remove(); return; }
+  const out = entry.outputs ?? {};
+  const layers = entry.inputs?.layers ?? [];
+  const typedKey = (layer) => Object.keys(layer).find((k) => k.startsWith("speed_"));
+  const solution = out.direct?.solution;
+  const cell = h("td", { colspan: 11 },
+    h("dl", { class: "facts" },
+      h("dt", {}, "Inputs"), h("dd", {}, entry.sounding_id ? `sounding #${entry.sounding_id}` : `${layers.length} layer winds as typed: ` +
+        layers.map((l) => `${l.layer ?? `${l.bottom_m}–${l.top_m} m`}: ${l[typedKey(l)]} ${typedKey(l)?.slice(6).replace("_", "/")} from ${l.from_deg}`).join("; ")),
+      h("dt", {}, "Firing azimuth"), h("dd", {}, `${num(out.firing_azimuth_deg, 1)} deg`),
+      h("dt", {}, "Setting"), h("dd", {}, `elevation ${num(out.setting?.launcher_elevation_deg, 3)} deg, azimuth ${num(out.setting?.launcher_azimuth_deg, 3)} deg ` +
+        `(table read at ${num(speedIn(out.weighted_wind?.weighted_wind_speed_m_s ?? NaN, unit), 2)} ${unit} from ${num(out.weighted_wind?.weighted_wind_from_deg, 1)} deg)`),
+      h("dt", {}, "Direct solve"), h("dd", {}, solution ? `elevation ${num(solution.launcher_elevation_deg, 3)} deg, azimuth ` +
+        `${num(solution.launcher_azimuth_deg, 3)} deg, ${solution.converged ? "converged" : "NOT converged"} in ${solution.iterations} iterations`
+        : out.direct ? out.direct.status : "not asked for"),
+      h("dt", {}, "Warnings"), h("dd", {}, (out.warnings ?? []).length ? h("ul", { class: "warnings" }, out.warnings.map((w) => h("li", {}, w))) : "none"),
+      entry.inputs?.note ? [h("dt", {}, "Note"), h("dd", {}, entry.inputs.note)] : null));
+  tr.after(h("tr", { class: "detail", dataset: { detailOf: entry.id } }, cell));
 }
