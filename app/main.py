@@ -7,6 +7,7 @@ The console (frontend/) is served at /, and plotly.js from the installed plotly 
 
 from __future__ import annotations
 
+import gc
 import logging
 import sys
 from collections.abc import AsyncIterator
@@ -77,6 +78,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         state = start_state(settings)
         app.state.windcomp = state
+        # Everything imported and built so far (numba, numpy, SQLAlchemy, the app) lives as long as
+        # the process: keep it out of the collector's full passes, which otherwise stall requests.
+        gc.collect()
+        gc.freeze()
         try:
             yield
         finally:

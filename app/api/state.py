@@ -27,6 +27,8 @@ class AppState:
     sounding_cache: dict[int, Any] = field(default_factory=dict)
     #: bearer token digest -> (Principal, expiry on time.monotonic()); see deps.authenticate
     token_cache: dict[str, Any] = field(default_factory=dict)
+    #: vehicle name -> (newest version number, expiry on time.monotonic()); see compensations
+    newest_version_cache: dict[str, Any] = field(default_factory=dict)
     cache_lock: threading.Lock = field(default_factory=threading.Lock)
 
     def cached(self, cache: dict[int, Any], key: int, load: Any, limit: int = 256) -> Any:

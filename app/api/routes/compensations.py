@@ -3,6 +3,7 @@ stored sounding, optionally with a direct solve; every answer is written to the 
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -27,6 +28,7 @@ from app.method.weighting import layer_profile
 
 router = APIRouter(prefix="/api/compensations", tags=["compensations"])
 
+NEWEST_VERSION_TTL_S = 1.0
 _SPEED_KEYS = (("speed_m_s", "m/s"), ("speed_ft_s", "ft/s"), ("speed_kt", "kt"))
 
 
@@ -44,6 +46,18 @@ def stored_table(state: AppState, session: Session, table_id: int) -> StoredTabl
         return StoredTable(CompensationTable.from_dict(row.data), version.id, version.name, version.version)
 
     return state.cached(state.table_cache, table_id, load)
+
+
+def newest_version(state: AppState, session: Session, vehicle: str) -> int:
+    """The vehicle's newest version number, remembered for NEWEST_VERSION_TTL_S (a new version stored
+    through this process clears it at once; through another, the stale flag shows within that time)."""
+    now = time.monotonic()
+    cached = state.newest_version_cache.get(vehicle)
+    if cached is not None and cached[1] > now:
+        return int(cached[0])
+    number = vehicles.newest_version_number(session, vehicle)
+    state.newest_version_cache[vehicle] = (number, now + NEWEST_VERSION_TTL_S)
+    return number
 
 
 def layer_winds(layers: list[LayerWindIn]) -> LayerWinds:
@@ -126,7 +140,7 @@ def _compensate(body: CompensationCreate, principal: Principal, state: AppState,
     if table.layers is None or table.design_shape is None:
         raise InputError("table_id", body.table_id, "a table that carries its layers and design shape "
                          "(built from a vehicle), to weigh winds against")
-    newest = vehicles.newest_version_number(session, stored.vehicle)
+    newest = newest_version(state, session, stored.vehicle)
     warnings: list[str] = []
     if body.layers is not None:
         winds = layer_winds(body.layers)

@@ -8,7 +8,7 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request, Response, status
 
-from app.api.deps import EngineerDep, SessionDep, ViewerDep
+from app.api.deps import EngineerDep, SessionDep, StateDep, ViewerDep
 from app.api.schemas import IdPath, VehiclePublic, VehicleSummary
 from app.catalog import read_vehicle_text
 from app.core.vehicle import parse_vehicle
@@ -50,7 +50,7 @@ def list_vehicles(_viewer: ViewerDep, session: SessionDep) -> list[VehicleSummar
              responses={200: {"description": "identical to the newest version: nothing added"},
                         409: {"description": "base_version is not the newest version"}})
 async def create_vehicle(request: Request, response: Response, principal: EngineerDep,
-                         session: SessionDep,
+                         session: SessionDep, state: StateDep,
                          base_version: Annotated[int | None, Query(
                              ge=0, le=2**31 - 1, description="the version this edit was made on (0 for a new "
                                                "vehicle); 409 if the vehicle has moved on")] = None,
@@ -80,6 +80,9 @@ async def create_vehicle(request: Request, response: Response, principal: Engine
                                         base_version=base_version)
     if not created:
         response.status_code = status.HTTP_200_OK
+    else:
+        session.commit()
+        state.newest_version_cache.pop(vehicle.name, None)  # tables of it are stale from now on
     session.flush()
     return _public(row, vehicles.version_numbers(session, row.name))
 
