@@ -29,13 +29,22 @@ function axis(text, extra = {}) {
 
 export function draw(el, traces, layout) {
   el.classList.add("chart");
-  // a placeholder message in the element must go before plotly draws there
-  if (!el.classList.contains("js-plotly-plot")) el.replaceChildren();
+  // a placeholder message in the element goes before plotly draws there
+  el.querySelectorAll(":scope > .placeholder").forEach((p) => p.remove());
   return plotly().react(el, traces, layout, CONFIG).then(() => { el.dataset.drawn = "true"; });
 }
 
 export function purge(el) {
   if (window.Plotly && el) window.Plotly.purge(el);
+}
+
+/** Replace a chart by a message (the chart is purged first, so that it can be drawn again). */
+export function placeholder(el, text) {
+  purge(el);
+  const p = document.createElement("p");
+  p.className = "muted placeholder";
+  p.textContent = text;
+  el.replaceChildren(p);
 }
 
 /**

@@ -234,3 +234,20 @@ def test_a_truncated_sounding_is_refused_at_the_file_field(console, reference_di
     assert "truncated" in error.inner_text() and "line" in error.inner_text()
     assert page.locator("#sounding-summary").count() == 0
     console.shot("countdown-sounding-refused")
+
+
+def test_a_vehicle_without_a_table_says_so(console, paper_table_id: int) -> None:
+    definition = load_vehicle(TEST_VEHICLE).model_dump(mode="json")
+    definition["name"] = "tablelessrocket"
+    with console.service.client("engineer") as client:
+        assert client.post("/api/vehicles", json=definition).status_code == 201
+    page = console.page
+    console.sign_in("operator")
+    _choose_table(page, paper_table_id)
+    page.select_option("#vehicle", "tablelessrocket")
+    page.wait_for_selector("#table-info:has-text('No table')")
+    assert page.locator("#layer-grid").count() == 0
+    assert "No table chosen" in page.inner_text("#chart-table")
+    page.click("#compute")
+    assert "Choose a table first" in page.inner_text("#compute-errors")
+    console.shot("countdown-no-table")

@@ -4,7 +4,7 @@
 // setting through a wind (Figure 15) with its trajectory. All numbers come from the service.
 
 import { ApiError, api, get } from "../api.js";
-import { COLOURS, compensationChart, lineChart } from "../charts.js";
+import { COLOURS, compensationChart, lineChart, placeholder } from "../charts.js";
 import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
 import { cancelJob, followJob, progressBar } from "../jobs.js";
 import { can, session } from "../session.js";
@@ -332,6 +332,6 @@ function showCheck(result, traj, answer) {
         { title: "Ground track", x: "east (km)", y: "north (km)" });
     }
   } else {
-    fill(traj.side, h("p", { class: "muted" }, "The service returned no trajectory for this check."));
+    placeholder(traj.side, "The service returned no trajectory for this check.");
   }
 }

@@ -3,7 +3,7 @@
 // directly against the measured wind, and logs the computation. This page shows its answer.
 
 import { ApiError, api, get } from "../api.js";
-import { compensationChart, lineChart, purge, weightingChart } from "../charts.js";
+import { compensationChart, lineChart, placeholder, weightingChart } from "../charts.js";
 import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
 import { LayerGrid } from "../grid.js";
 import { followJob } from "../jobs.js";
@@ -76,7 +76,10 @@ export async function render(main) {
     els.tableInfo.textContent = "No vehicles stored yet.";
     return () => {};
   }
-  await loadTables(els);
+  // the vehicle and table chosen last time in this browser come back first
+  const last = JSON.parse(localStorage.getItem(LAST_CHOICE) || "{}");
+  if (state.vehicles.some((v) => v.name === last.vehicle)) els.vehicle.value = last.vehicle;
+  await loadTables(els, last.table);
 
   function setUnit(unit) {
     state.unit = unit;
@@ -96,7 +99,9 @@ export async function render(main) {
   return () => {};
 }
 
-async function loadTables(els) {
+const LAST_CHOICE = "windcomp.countdown.choice";
+
+async function loadTables(els, preferredTable) {
   const vehicle = els.vehicle.value;
   try {
     state.tables = listOf(await get("/api/tables", { vehicle }), "tables");
@@ -107,12 +112,15 @@ async function loadTables(els) {
   }
   fill(els.table, ...state.tables.map((t) => h("option", { value: t.id },
     `#${t.id} ${t.mode} · v${t.vehicle_version}${t.stale ? " · STALE" : ""} · ${when(t.created_at)}`)));
+  if (state.tables.some((t) => String(t.id) === String(preferredTable))) els.table.value = String(preferredTable);
   if (!state.tables.length) {
     els.table.append(h("option", { value: "" }, "no table for this vehicle"));
     state.table = null;
     fill(els.tableInfo, h("span", { class: "tag warn" }, "No table"),
       " Build one on the Analysis page (engineer).");
+    state.result = null;
     renderGrid(els);
+    renderAnswer(els);
     return;
   }
   await loadTable(els);
@@ -123,8 +131,9 @@ async function loadTable(els) {
   if (!id) return;
   state.table = await get(`/api/tables/${encodeURIComponent(id)}`);
   state.result = null;
+  localStorage.setItem(LAST_CHOICE, JSON.stringify({ vehicle: els.vehicle.value, table: id }));
   const t = state.table;
-  const data = t.data ?? t.table ?? {};
+  const data = t.data ?? {};
   const nominal = data.nominal ?? {};
   fill(els.tableInfo, 
     t.stale ? h("span", { class: "tag bad", id: "stale-tag" }, "STALE TABLE") : h("span", { class: "tag" }, "current"),
@@ -137,7 +146,7 @@ async function loadTable(els) {
 }
 
 function tableLayers() {
-  const data = state.table?.data ?? state.table?.table ?? {};
+  const data = state.table?.data ?? {};
   const layers = data.layers ?? data.sensitivity?.layers;
   if (!layers?.bottom_m) return [];
   return layers.bottom_m.map((bottom, i) => ({ bottom_m: bottom, top_m: layers.top_m[i], weight: layers.weight[i] }));
@@ -437,6 +446,8 @@ function drawCharts(els) {
       y2Title: "azimuth offset (deg)",
       firingAzimuthDeg: out?.firing_azimuth_deg ?? data.nominal?.azimuth_deg ?? null,
     });
+  } else {
+    placeholder(els.fig12, "No table chosen.");
   }
   const layers = out?.weighted_wind?.layers;
   if (layers?.length) {
@@ -451,8 +462,7 @@ function drawCharts(els) {
     })), { heightUnit, speedUnit: state.unit,
       profile: levels.length ? { altitude: levels.map((l) => heightIn(l.altitude_m, heightUnit)), speed: levels.map((l) => inUnit(l.speed_m_s)) } : null });
   } else {
-    purge(els.weighting);
-    fill(els.weighting, h("p", { class: "muted" }, "The wind-weighting chart appears after a computation."));
+    placeholder(els.weighting, "The wind-weighting chart appears after a computation.");
   }
 }
 
