@@ -7,12 +7,14 @@ Nothing here opens a database or starts a pool: `Settings()` only reads values, 
     WINDCOMP_DATA_DIR        folder of the embedded database (default: ./data)
     WINDCOMP_DASK_SCHEDULER  address of a Dask scheduler (tcp://host:8786): jobs run there
     WINDCOMP_EXECUTOR        process | dask | inline (default: dask if a scheduler is named, else process)
-    WINDCOMP_WORKERS         processes of the default pool (default 2)
+    WINDCOMP_WORKERS         processes of the default pool, per API process (default 2)
+    WINDCOMP_API_PROCESSES   API server processes sharing the port (default 1)
     WINDCOMP_ADMIN_TOKEN     an admin bearer token to install at start (else one is printed on the
                              first start of the embedded database)
     WINDCOMP_FRONTEND_DIR    folder of the console served at / (default: ./frontend)
     WINDCOMP_LOAD_BUNDLED_VEHICLES  load vehicles/*.yaml on the first start (default true)
     WINDCOMP_RECOVERY        resume | fail: what a restart does with jobs left queued or running
+    WINDCOMP_JOB_STALL_S     a running job silent this long is failed as lost (default 600)
 """
 
 from __future__ import annotations
@@ -36,6 +38,8 @@ class Settings(BaseSettings):
     dask_scheduler: str | None = None
     executor: Literal["process", "dask", "inline"] | None = None
     workers: int = 2
+    #: API server processes (`windcomp serve --api-processes`); one of them leads job recovery
+    api_processes: int = 1
     admin_token: SecretStr | None = None
     frontend_dir: Path = REPO_ROOT / "frontend"
     load_bundled_vehicles: bool = True

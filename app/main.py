@@ -17,6 +17,7 @@ from pathlib import Path
 from fastapi import FastAPI
 from fastapi.responses import FileResponse, HTMLResponse
 from fastapi.staticfiles import StaticFiles
+from sqlalchemy import Engine
 
 from app.api.errors import install_error_handlers
 from app.api.routes import ROUTERS
@@ -26,6 +27,7 @@ from app.db.bootstrap import ensure_admin_token, load_bundled_vehicles
 from app.db.engine import make_engine, make_sessionmaker, session_scope
 from app.db.migrate import upgrade_to_head
 from app.jobs.executors import make_executor
+from app.jobs.leader import LeaderLock, lock_file_for
 from app.jobs.runner import JobRunner
 
 log = logging.getLogger("windcomp")
@@ -43,15 +45,14 @@ def _announce_token(token: str) -> None:
           file=sys.stderr, flush=True)
 
 
-def start_state(settings: Settings) -> AppState:
-    """Open the database (migrated, bootstrapped) and start the executor and the job runner."""
+def prepare_database(settings: Settings) -> Engine:
+    """Migrate the database and install the first admin token and the bundled vehicles (each step a
+    no-op when done before). `windcomp serve` runs this once before it starts several processes."""
     if settings.is_embedded:
         settings.data_dir.mkdir(parents=True, exist_ok=True)
-    url = settings.resolved_database_url()
-    engine = make_engine(url)
+    engine = make_engine(settings.resolved_database_url())
     upgrade_to_head(engine)
-    sessions = make_sessionmaker(engine)
-    with session_scope(sessions) as session:
+    with session_scope(make_sessionmaker(engine)) as session:
         given = settings.admin_token.get_secret_value() if settings.admin_token else None
         ensure_admin_token(session, given=given, embedded=settings.is_embedded,
                            announce=_announce_token if settings.print_first_token else lambda _t: None)
@@ -59,15 +60,28 @@ def start_state(settings: Settings) -> AppState:
             added = load_bundled_vehicles(session)
             if added:
                 log.info("bundled vehicles stored: %s", ", ".join(added))
+    return engine
+
+
+def start_state(settings: Settings) -> AppState:
+    """Open the database (migrated, bootstrapped) and start the executor and the job runner; the
+    leader process (see app.jobs.leader) also recovers unfinished jobs and watches for stalled ones."""
+    engine = prepare_database(settings)
+    url = settings.resolved_database_url()
+    sessions = make_sessionmaker(engine)
     runner = JobRunner(make_executor(settings), sessions, url, recovery=settings.recovery,
                        max_attempts=settings.max_job_attempts, stall_s=settings.job_stall_s)
-    runner.recover()
-    runner.start_watchdog()
-    return AppState(settings=settings, engine=engine, sessions=sessions, runner=runner, database_url=url)
+    leader = LeaderLock(engine, lock_file_for(url))
+    if leader.try_acquire():
+        runner.recover()
+        runner.start_watchdog()
+    return AppState(settings=settings, engine=engine, sessions=sessions, runner=runner, database_url=url,
+                    leader=leader)
 
 
 def stop_state(state: AppState) -> None:
     state.runner.shutdown()
+    state.leader.release()
     state.engine.dispose()
 
 
@@ -110,3 +124,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             return HTMLResponse(f"<p>windcomp API is running; the console is not installed "
                                 f"({frontend}/index.html missing). See <a href='/docs'>/docs</a>.</p>")
     return app
+
+
+def app_from_environment() -> FastAPI:
+    """The app with settings from the environment: the factory each of several server processes
+    calls (`uvicorn app.main:app_from_environment --factory`)."""
+    return create_app(Settings(print_first_token=False))

@@ -15,7 +15,7 @@ doing; the latencies do (the load average is printed beside them).
 The clients speak HTTP/1.1 on raw asyncio streams so that the load generator spends as little of
 the machine's CPU as possible; the server and the clients share this machine's cores.
 
-Run: .venv/bin/python benchmarks/api.py [--clients 32] [--seconds 20] [--rate 500]
+Run: .venv/bin/python benchmarks/api.py [--clients 32] [--seconds 20] [--rate 500] [--api-processes 1]
 """
 
 from __future__ import annotations
@@ -48,14 +48,15 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def start_server(data_dir: Path, port: int) -> subprocess.Popen[bytes]:
+def start_server(data_dir: Path, port: int, api_processes: int) -> subprocess.Popen[bytes]:
     env = os.environ | {"WINDCOMP_DATA_DIR": str(data_dir), "WINDCOMP_ADMIN_TOKEN": TOKEN,
                         "WINDCOMP_LOAD_BUNDLED_VEHICLES": "false", "WINDCOMP_WORKERS": "1"}
     for key in ("WINDCOMP_DATABASE_URL", "WINDCOMP_DASK_SCHEDULER", "WINDCOMP_EXECUTOR"):
         env.pop(key, None)
     log = (data_dir / "server.log").open("wb")
     process = subprocess.Popen([sys.executable, "-c", "from app.cli import main; main()", "serve",
-                                "--host", "127.0.0.1", "--port", str(port)],
+                                "--host", "127.0.0.1", "--port", str(port),
+                                "--api-processes", str(api_processes)],
                                cwd=REPO_ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
                                start_new_session=True)
     deadline = time.monotonic() + 60
@@ -140,10 +141,18 @@ async def load(port: int, request: bytes, clients: int, seconds: float,
     return latencies, statuses, time.perf_counter() - start
 
 
-def cpu_seconds(pid: int) -> float:
-    """User + system CPU time of a process so far (Linux /proc), s."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+def cpu_seconds(group: int) -> float:
+    """User + system CPU time so far of every process in a process group (the server, its API
+    processes and its pool), from Linux /proc, s."""
+    total = 0
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:  # the process ended meanwhile
+            continue
+        if int(fields[2]) == group:
+            total += int(fields[11]) + int(fields[12])
+    return total / os.sysconf("SC_CLK_TCK")
 
 
 def percentile(sorted_values: list[float], q: float) -> float:
@@ -163,7 +172,7 @@ def report(title: str, latencies: list[float], statuses: dict[int, int], elapsed
           f"   p99 {1000 * percentile(done, 99):.1f} ms   max {1000 * done[-1]:.1f} ms"
           "   (target p99 <= 25 ms)")
     print(f"  server CPU: {1000 * server_cpu_s / max(len(done), 1):.2f} ms per request "
-          f"({100 * server_cpu_s / elapsed:.0f} % of one core); load average of the machine now: "
+          f"({100 * server_cpu_s / elapsed:.0f} % of one core in all); load average of the machine now: "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
@@ -173,17 +182,22 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each phase")
     parser.add_argument("--rate", type=float, default=500.0,
                         help="requests/s offered in the open-loop phase (0: skip it)")
+    parser.add_argument("--no-closed", dest="closed", action="store_false",
+                        help="skip the closed-loop phase")
     parser.add_argument("--warmup-seconds", type=float, default=2.0)
+    parser.add_argument("--api-processes", type=int, default=1,
+                        help="server processes sharing the port (windcomp serve --api-processes)")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="windcomp-bench-") as folder:
         port = _free_port()
-        server = start_server(Path(folder), port)
+        server = start_server(Path(folder), port, args.api_processes)
         try:
             body, token = prepare(f"http://127.0.0.1:{port}")
             request = raw_request(port, token, body)
             asyncio.run(load(port, request, args.clients, args.warmup_seconds))  # warm caches and pools
-            phases = [("closed loop", None)] + ([("open loop", args.rate)] if args.rate > 0 else [])
+            phases = ([("closed loop", None)] if args.closed else []) + \
+                ([("open loop", args.rate)] if args.rate > 0 else [])
             for name, rate in phases:
                 cpu_before = cpu_seconds(server.pid)
                 latencies, statuses, elapsed = asyncio.run(load(port, request, args.clients, args.seconds,
@@ -191,7 +205,7 @@ def main() -> None:
                 what = ("as fast as answers come" if rate is None
                         else f"{rate:.0f} requests/s offered on a fixed schedule")
                 report(f"POST /api/compensations, {args.clients} clients on loopback, {elapsed:.1f} s, "
-                       f"{name} ({what}); one server process", latencies, statuses, elapsed,
+                       f"{name} ({what}); {args.api_processes} API process(es)", latencies, statuses, elapsed,
                        cpu_seconds(server.pid) - cpu_before)
         finally:
             os.killpg(server.pid, signal.SIGTERM)

@@ -34,7 +34,8 @@ class HealthPublic(BaseModel):
     status: Literal["ok", "degraded"]
     version: str
     database: DatabaseHealth
-    worker_pool: dict[str, Any] = Field(description="kind (process|dask|inline), status, workers")
+    worker_pool: dict[str, Any] = Field(description="kind (process|dask|inline), status, workers, and "
+                                                    "recovers_jobs (this process leads job recovery)")
 
 
 class MePublic(BaseModel):

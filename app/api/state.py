@@ -11,6 +11,7 @@ from sqlalchemy import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
 from app.config import Settings
+from app.jobs.leader import LeaderLock
 from app.jobs.runner import JobRunner
 
 
@@ -21,6 +22,7 @@ class AppState:
     sessions: sessionmaker[Session]
     runner: JobRunner
     database_url: str
+    leader: LeaderLock
     #: parsed tables by id; a stored table never changes, so this cache needs no invalidation
     table_cache: dict[int, Any] = field(default_factory=dict)
     #: parsed soundings by id (stored soundings never change either)

@@ -17,17 +17,32 @@ cli.add_typer(token_cli, name="token")
 @cli.command()
 def serve(host: Annotated[str, typer.Option(help="address to listen on")] = "127.0.0.1",
           port: Annotated[int, typer.Option(help="TCP port")] = 8000,
-          workers: Annotated[int | None, typer.Option(help="processes of the job pool")] = None) -> None:
+          workers: Annotated[int | None, typer.Option(
+              help="processes of the job pool (per API process; default WINDCOMP_WORKERS or 2)")] = None,
+          api_processes: Annotated[int | None, typer.Option(
+              help="API server processes sharing the port (default WINDCOMP_API_PROCESSES or 1)")] = None,
+          ) -> None:
     """Start the API, the console (at /) and the job pool. Settings come from WINDCOMP_* variables."""
+    import os
+
     import uvicorn
 
-    from app.main import create_app
+    from app.main import create_app, prepare_database
 
     settings = Settings()
     if workers is not None:
         settings = settings.model_copy(update={"workers": workers})
+    processes = api_processes if api_processes is not None else settings.api_processes
     typer.echo(f"windcomp: console and API on http://{host}:{port}/  (API docs at /docs)", err=True)
-    uvicorn.run(create_app(settings), host=host, port=port, log_level="info", access_log=False)
+    if processes <= 1:
+        uvicorn.run(create_app(settings), host=host, port=port, log_level="info", access_log=False)
+        return
+    # Several processes: migrate and bootstrap once here (the first token is printed once), then
+    # each process builds its app from the environment.
+    prepare_database(settings).dispose()
+    os.environ["WINDCOMP_WORKERS"] = str(settings.workers)
+    uvicorn.run("app.main:app_from_environment", factory=True, workers=processes, host=host, port=port,
+                log_level="info", access_log=False)
 
 
 def _sessions():  # type: ignore[no-untyped-def]

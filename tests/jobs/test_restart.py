@@ -28,7 +28,7 @@ def _free_port() -> int:
 
 
 class Server:
-    def __init__(self, data_dir: Path, port: int):
+    def __init__(self, data_dir: Path, port: int, api_processes: int = 1):
         self.port = port
         self.base = f"http://127.0.0.1:{port}"
         env = os.environ | {"WINDCOMP_DATA_DIR": str(data_dir), "WINDCOMP_ADMIN_TOKEN": TOKEN,
@@ -38,7 +38,8 @@ class Server:
         env.pop("WINDCOMP_EXECUTOR", None)
         self.log = (data_dir.parent / f"server-{time.monotonic_ns()}.log").open("wb")
         self.process = subprocess.Popen(
-            [sys.executable, "-c", "from app.cli import main; main()", "serve", "--port", str(port)],
+            [sys.executable, "-c", "from app.cli import main; main()", "serve", "--port", str(port),
+             "--api-processes", str(api_processes)],
             cwd=REPO_ROOT, env=env, stdout=self.log, stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
@@ -99,3 +100,24 @@ def test_a_job_running_when_the_server_stops_is_resumed_after_the_restart(tmp_pa
         assert table["mode"] == "exact" and table["job_id"] == job_id
     finally:
         server.stop(signal.SIGTERM)
+
+
+def test_several_api_processes_share_one_database_and_one_leads(tmp_path: Path) -> None:
+    port = _free_port()
+    server = Server(tmp_path / "data", port, api_processes=2)
+    try:
+        leaders = set()
+        for _ in range(40):
+            with httpx.Client() as fresh:  # a new connection each time, to reach both processes
+                health = fresh.get(server.base + "/api/health", timeout=5).json()
+            leaders.add(health["worker_pool"]["recovers_jobs"])
+            if leaders == {True, False}:
+                break
+        assert leaders == {True, False}
+        body = yaml.safe_load((REPO_ROOT / "tests" / "data" / "test_rocket.yaml").read_text())
+        assert server.post("/api/vehicles", body).status_code == 201
+        assert [v["name"] for v in server.get("/api/vehicles")] == ["testrocket"]
+    finally:
+        server.stop(signal.SIGTERM)
+    log = (tmp_path / "data").parent.glob("server-*.log")
+    assert sum(text.count("Started server process") for text in (p.read_text() for p in log)) == 2

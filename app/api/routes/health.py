@@ -21,7 +21,7 @@ def health(state: StateDep) -> HealthPublic:
         database = DatabaseHealth(status="ok", kind=kind, revision=revision)
     except Exception as exc:  # reporting the failure is the point of this route
         database = DatabaseHealth(status="unreachable", kind=kind, detail=str(exc)[:300])
-    pool = state.runner.executor.health()
+    pool = state.runner.executor.health() | {"recovers_jobs": state.leader.held}
     ok = database.status == "ok" and pool.get("status") == "ok"
     return HealthPublic(status="ok" if ok else "degraded", version="0.1.0", database=database,
                         worker_pool=pool)
