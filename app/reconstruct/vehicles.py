@@ -108,29 +108,10 @@ def build_shotput(p: ShotputParameters | None = None) -> dict[str, Any]:
                     *np.arange(4.0, p.pollux_tailoff_start_s, 4.0), p.pollux_tailoff_start_s,
                     p.burnout_s, 60.0})
     table = stage_table(fixed, motors, times)
-    cg_mid = float(np.interp(p.t_e_s / 2, table["time_s"], table["cg_from_nose"]))
-    g = p.geometry
-    return {
-        "name": "shotput",
-        "description": "NASA Shotput first stage (Pollux + 2 Recruits), TN D-645, reconstructed "
-                       "from published figures; see vehicles/README.md.",
-        "units": "US",
-        "reference_area": g.reference_area, "reference_length": g.reference_length,
-        "body_length": round(g.body_length, 4), "body_diameter": round(g.body_diameter, 4),
-        "stages": [{"name": "Pollux + 2 Recruits", "ignition_time_s": 0.0, **table}],
-        "aerodynamics": aero_tables(g, cg_mid),
-        "launcher": {"rail_length": p.rail_length_ft, "cg_height": p.cg_height_ft,
-                     "elevation_limits_deg": [45.0, 90.0], "azimuth_limits_deg": [0.0, 360.0]},
-        "nominal": {"elevation_deg": p.elevation_deg, "azimuth_deg": p.azimuth_deg},
-        "wind_analysis": {
-            "t_e_rule": "fixed", "t_e_s": p.t_e_s, "sensitivity_threshold": 0.005,
-            "design_profile": {"altitude": [0.0, p.cut_altitude_ft],
-                               "factor": [1.0, 1.0 + p.design_gradient_per_kft
-                                          * p.cut_altitude_ft / 1000.0],
-                               "speeds": list(p.design_speeds_ft_s),
-                               "cut_altitude": p.cut_altitude_ft},
-            "layers": 20, "gust_speed": 50.0},
-    }
+    return _vehicle_file(
+        "shotput", "NASA Shotput first stage (Pollux + 2 Recruits), TN D-645, reconstructed "
+        "from published figures; see vehicles/README.md.", "Pollux + 2 Recruits", p, table,
+        elevation_limits_deg=(45.0, 90.0))
 
 
 @dataclass(frozen=True)
@@ -177,7 +158,6 @@ def build_scout(p: ScoutParameters | None = None) -> dict[str, Any]:
                   Component("Algol grain", 0.0, end - algol_length / 2 - 1.0, algol_length - 2, 1.5),
                   end - 0.5)
     upper = p.liftoff_lb - p.algol_propellant_lb - p.algol_dry_lb
-    mac_le, mac = g.mean_chord()
     fixed = [
         Component("Algol case", p.algol_dry_lb / LB_PER_SLUG, end - algol_length / 2 - 0.5,
                   algol_length, 1.6),
@@ -190,19 +170,27 @@ def build_scout(p: ScoutParameters | None = None) -> dict[str, Any]:
     ]
     times = sorted({0.0, *np.arange(4.0, plateau, 4.0), plateau, burnout, 90.0})
     table = stage_table(fixed, [algol], times)
+    return _vehicle_file(
+        "scout-sx1", "NASA Scout SX-1 first-stage flight (Algol), TN D-645, reconstructed from "
+        "published figures; see vehicles/README.md.", "Algol", p, table,
+        elevation_limits_deg=(60.0, 90.0))
+
+
+def _vehicle_file(name: str, description: str, stage_name: str,
+                  p: ShotputParameters | ScoutParameters, table: dict[str, list[float]], *,
+                  elevation_limits_deg: tuple[float, float]) -> dict[str, Any]:
+    """The vehicle file (US units) of a reconstruction: one stage, linear design profiles."""
+    g = p.geometry
     cg_mid = float(np.interp(p.t_e_s / 2, table["time_s"], table["cg_from_nose"]))
-    _ = (mac_le, mac)
     return {
-        "name": "scout-sx1",
-        "description": "NASA Scout SX-1 first-stage flight (Algol), TN D-645, reconstructed from "
-                       "published figures; see vehicles/README.md.",
-        "units": "US",
+        "name": name, "description": description, "units": "US",
         "reference_area": g.reference_area, "reference_length": g.reference_length,
         "body_length": round(g.body_length, 4), "body_diameter": round(g.body_diameter, 4),
-        "stages": [{"name": "Algol", "ignition_time_s": 0.0, **table}],
+        "stages": [{"name": stage_name, "ignition_time_s": 0.0, **table}],
         "aerodynamics": aero_tables(g, cg_mid),
         "launcher": {"rail_length": p.rail_length_ft, "cg_height": p.cg_height_ft,
-                     "elevation_limits_deg": [60.0, 90.0], "azimuth_limits_deg": [0.0, 360.0]},
+                     "elevation_limits_deg": list(elevation_limits_deg),
+                     "azimuth_limits_deg": [0.0, 360.0]},
         "nominal": {"elevation_deg": p.elevation_deg, "azimuth_deg": p.azimuth_deg},
         "wind_analysis": {
             "t_e_rule": "fixed", "t_e_s": p.t_e_s, "sensitivity_threshold": 0.005,
