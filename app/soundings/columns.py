@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import csv
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from app.core.units import FT, KT, MPH
+from app.errors import SoundingError
 
 LENGTH_UNITS = {"m": 1.0, "metre": 1.0, "metres": 1.0, "meter": 1.0, "meters": 1.0, "ft": FT, "feet": FT,
                 "foot": FT, "km": 1000.0, "kft": 1000.0 * FT}
@@ -121,6 +123,24 @@ def split_row(line: str, delimiter: str | None) -> list[str]:
     if delimiter is None:
         return line.split()
     return next(csv.reader([line], delimiter=delimiter), [])
+
+
+def data_rows(lines: list[str], start: int, delimiter: str | None, n_columns: int,
+              damaged: str = "") -> Iterator[tuple[int, list[str]]]:
+    """(1-based line number, cells) of the data lines after the header at index `start`.
+
+    Blank and '#' lines are skipped; a line with another number of fields than the header is
+    refused with its line number (`damaged` adds a hint to the message).
+    """
+    for n in range(start + 1, len(lines)):
+        text = lines[n].strip()
+        if not text or text.startswith("#"):
+            continue
+        cells = split_row(lines[n], delimiter)
+        if len(cells) != n_columns:
+            raise SoundingError("line", text[:60], f"{n_columns} fields as in the header; this line "
+                                f"has {len(cells)}{damaged}", line=n + 1)
+        yield n + 1, cells
 
 
 def sniff_delimiter(header: str) -> str | None:

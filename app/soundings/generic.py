@@ -26,6 +26,7 @@ from app.soundings.columns import (
     SPEED_UNITS,
     TEMPERATURE_UNITS,
     Column,
+    data_rows,
     parse_column,
     sniff_delimiter,
     split_row,
@@ -86,21 +87,14 @@ def read_generic(src: SourceText) -> ParsedLevels:
     p_col, t_col = by_kind.get("pressure"), by_kind.get("temperature")
     if h_unit == "m":
         parsed.height_unit_note = " the header says metres: are they feet?"
-    for n in range(start + 1, len(lines)):
-        text = lines[n].strip()
-        if not text or text.startswith("#"):
-            continue
-        cells = split_row(lines[n], delimiter)
-        if len(cells) != len(columns):
-            raise SoundingError("line", text[:60], f"{len(columns)} fields as in the header; this line has "
-                                f"{len(cells)} (cut or damaged line)", line=n + 1)
+    for line_no, cells in data_rows(lines, start, delimiter, len(columns), " (cut or damaged line)"):
 
-        def get(col: Column | None, cells: list[str] = cells, n: int = n) -> float:
-            return math.nan if col is None else number(cells[col.index], field=col.text, line=n + 1)
+        def get(col: Column | None, cells: list[str] = cells, line_no: int = line_no) -> float:
+            return math.nan if col is None else number(cells[col.index], field=col.text, line=line_no)
 
         pressure = get(p_col) * PRESSURE_UNITS[p_col.unit or ""] if p_col else math.nan
         temperature = to_kelvin(get(t_col), t_col.unit or "") if t_col else math.nan
-        parsed.add(n + 1, get(by_kind["height"]) * h_factor, pressure, temperature,
+        parsed.add(line_no, get(by_kind["height"]) * h_factor, pressure, temperature,
                    get(by_kind["direction"]), get(by_kind["speed"]) * s_factor)
     return parsed
 

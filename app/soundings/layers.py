@@ -21,7 +21,7 @@ import numpy as np
 from app.core.wind import LayerWinds
 from app.errors import SoundingError
 from app.soundings.checks import MAX_SPEED_M_S
-from app.soundings.columns import LENGTH_UNITS, SPEED_UNITS, Column, speed_factor, split_row
+from app.soundings.columns import LENGTH_UNITS, SPEED_UNITS, Column, data_rows, speed_factor
 from app.soundings.generic import columns_of, header_and_rows
 from app.soundings.text import load_text, number, raise_problems
 
@@ -39,27 +39,20 @@ def read_layer_table(source: str | Path | bytes, *, filename: str | None = None,
     col = _columns(columns, start + 1)
     option_factor = _option_factor(units, col["speed"])
     layer, bottom, top, speed, direction, rows = [], [], [], [], [], []
-    for n in range(start + 1, len(lines)):
-        text = lines[n].strip()
-        if not text or text.startswith("#"):
-            continue
-        cells = split_row(lines[n], delimiter)
-        if len(cells) != len(columns):
-            raise SoundingError("line", text[:60], f"{len(columns)} fields as in the header; this line has "
-                                f"{len(cells)}", line=n + 1)
+    for line_no, cells in data_rows(lines, start, delimiter, len(columns)):
 
-        def get(kind: str, cells: list[str] = cells, n: int = n) -> float:
+        def get(kind: str, cells: list[str] = cells, line_no: int = line_no) -> float:
             c = col.get(kind)
             if c is None:
                 return math.nan
-            value = number(cells[c.index], field=c.text, line=n + 1)
+            value = number(cells[c.index], field=c.text, line=line_no)
             if math.isnan(value):
                 raise SoundingError(c.text, cells[c.index].strip(), "a value: a layer table must be complete",
-                                    line=n + 1)
+                                    line=line_no)
             return value
 
-        factor = _row_factor(cells, col, option_factor, n + 1)
-        rows.append(n + 1)
+        factor = _row_factor(cells, col, option_factor, line_no)
+        rows.append(line_no)
         layer.append(get("layer"))
         bottom.append(get("bottom"))
         top.append(get("top"))
