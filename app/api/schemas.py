@@ -97,6 +97,18 @@ class JobPublic(_Out):
     created_by: str
 
 
+class JobCreate(BaseModel):
+    """A job started directly (tables, checks and direct solves have their own routes)."""
+
+    model_config = ConfigDict(extra="forbid")
+    kind: Literal["sensitivity"] = Field(description="sensitivity: the gust runs, S(h), h_e, t_e and "
+                                                     "the layers of a vehicle")
+    vehicle: str
+    version: int | None = Field(None, ge=1, le=MAX_ID, description="default: the newest")
+    t_e_s: float | None = Field(None, gt=0, description="end of wind sensitivity (default: the "
+                                                        "vehicle's rule)")
+
+
 class JobAccepted(BaseModel):
     job_id: str | None = Field(description="poll GET /api/jobs/{job_id}")
     status: JobStatus

@@ -31,6 +31,7 @@ MINIMUM_ROLE: dict[tuple[str, str], str | None] = {
     ("GET", "/api/tables"): "viewer",
     ("GET", "/api/tables/{table_id}"): "viewer",
     ("GET", "/api/jobs"): "viewer",
+    ("POST", "/api/jobs"): "engineer",
     ("GET", "/api/jobs/{job_id}"): "viewer",
     ("DELETE", "/api/jobs/{job_id}"): "operator",
     ("POST", "/api/compensations"): "operator",

@@ -39,3 +39,17 @@ def test_cancel_rules(table_api: tuple[Any, int]) -> None:
     assert r.json()["message"] == "cancelled by operator-user"
     assert api.delete(f"/api/jobs/{others}", role="engineer").json()["status"] == "cancelled"
     assert api.delete("/api/jobs/none", role="engineer").status_code == 404
+
+
+def test_a_sensitivity_job(api: Any, test_vehicle_body: dict[str, Any]) -> None:
+    api.post("/api/vehicles", role="engineer", json=test_vehicle_body)
+    r = api.post("/api/jobs", role="engineer", json={"kind": "sensitivity", "vehicle": "testrocket"})
+    assert r.status_code == 202
+    job = api.get(f"/api/jobs/{r.json()['job_id']}").json()
+    assert job["kind"] == "sensitivity" and job["status"] == "succeeded", job
+    sensitivity = job["result"]["sensitivity"]
+    assert sensitivity["h_e_m"] > 0 and sum(sensitivity["layers"]["weight"]) > 0.9
+    r = api.post("/api/jobs", role="engineer", json={"kind": "table", "vehicle": "testrocket"})
+    assert r.status_code == 422 and r.json()["detail"][0]["field"] == "kind"
+    r = api.post("/api/jobs", role="engineer", json={"kind": "sensitivity", "vehicle": "nothing"})
+    assert r.status_code == 404

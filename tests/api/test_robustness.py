@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 ROUTES = ["/api/vehicles", "/api/soundings", "/api/tables", "/api/compensations", "/api/checks",
-          "/api/tokens"]
+          "/api/tokens", "/api/jobs"]
 
 _scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**20, 10**20),
                      st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=20))

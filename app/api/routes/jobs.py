@@ -6,9 +6,9 @@ from typing import Annotated
 
 from fastapi import APIRouter, HTTPException, Query, status
 
-from app.api.deps import OperatorDep, SessionDep, StateDep, ViewerDep
-from app.api.schemas import JobPublic, JobStatus
-from app.db.repositories import jobs
+from app.api.deps import EngineerDep, OperatorDep, SessionDep, StateDep, ViewerDep
+from app.api.schemas import JobAccepted, JobCreate, JobPublic, JobStatus
+from app.db.repositories import jobs, vehicles
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 
@@ -19,6 +19,18 @@ def list_jobs(_viewer: ViewerDep, session: SessionDep,
               limit: Annotated[int, Query(ge=1, le=500)] = 50) -> list[JobPublic]:
     """The newest jobs first."""
     return [JobPublic.model_validate(j) for j in jobs.list_recent(session, limit, status_filter)]
+
+
+@router.post("", response_model=JobAccepted, status_code=status.HTTP_202_ACCEPTED)
+def create_job(body: JobCreate, principal: EngineerDep, state: StateDep, session: SessionDep) -> JobAccepted:
+    """Start a sensitivity analysis; poll GET /api/jobs/{job_id} for its result (nominal,
+    sensitivity with the curve and the layers, design_shape). An identical running job is reused."""
+    version = (vehicles.get_version(session, body.vehicle, body.version) if body.version is not None
+               else vehicles.get_latest(session, body.vehicle))
+    job, reused = state.runner.request(body.kind, {"vehicle_version_id": version.id, "t_e_s": body.t_e_s},
+                                       principal.name)
+    return JobAccepted(job_id=job.id, status=job.status,  # type: ignore[arg-type]
+                       reused="running job" if reused else "no")
 
 
 @router.get("/{job_id}", response_model=JobPublic)
