@@ -11,10 +11,14 @@ Nothing here opens a database or starts a pool: `Settings()` only reads values, 
     WINDCOMP_API_PROCESSES   API server processes sharing the port (default 1)
     WINDCOMP_ADMIN_TOKEN     an admin bearer token to install at start (else one is printed on the
                              first start of the embedded database)
-    WINDCOMP_FRONTEND_DIR    folder of the console served at / (default: ./frontend)
-    WINDCOMP_LOAD_BUNDLED_VEHICLES  load vehicles/*.yaml on the first start (default true)
+    WINDCOMP_FRONTEND_DIR    folder of the console served at / (default: frontend/ of the repository)
+    WINDCOMP_LOAD_BUNDLED_VEHICLES  store the vehicles/*.yaml the database does not have yet, at
+                             start (default true; stored vehicles are never overwritten by the files)
     WINDCOMP_RECOVERY        resume | fail: what a restart does with jobs left queued or running
+    WINDCOMP_MAX_JOB_ATTEMPTS  starts of an interrupted job before it is failed (default 3)
     WINDCOMP_JOB_STALL_S     a running job silent this long is failed as lost (default 600)
+    WINDCOMP_DIRECT_WAIT_S   how long a compensation or check waits for its job (default 60)
+    WINDCOMP_TOKEN_CACHE_S   how long a checked token is trusted without the database (default 5)
 """
 
 from __future__ import annotations
