@@ -4,13 +4,14 @@
 
 import { storedToken } from "./api.js";
 import { banner, fill, h } from "./dom.js";
-import { session, signIn, signOut } from "./session.js";
+import { can, session, signIn, signOut } from "./session.js";
 
 const PAGES = {
   countdown: () => import("./pages/countdown.js"),
   vehicles: () => import("./pages/vehicles.js"),
   analysis: () => import("./pages/analysis.js"),
   log: () => import("./pages/log.js"),
+  tokens: () => import("./pages/tokens.js"),
   signin: () => import("./pages/signin.js"),
 };
 
@@ -44,6 +45,8 @@ export async function route() {
     else a.removeAttribute("aria-current");
   });
   document.getElementById("nav").hidden = !session.signedIn;
+  // what the role may not do is not offered
+  document.querySelectorAll("#nav a[data-needs]").forEach((a) => { a.hidden = !can(a.dataset.needs); });
   renderWho();
   if (cleanup) { try { cleanup(); } catch { /* a page's cleanup must not block the next */ } }
   cleanup = null;

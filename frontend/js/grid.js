@@ -83,7 +83,7 @@ export class LayerGrid {
     const block = parseBlock(text);
     if (block.length === 1 && block[0].length === 1) return; // one value: an ordinary paste
     event.preventDefault();
-    this.fill(block, row, col);
+    this.fill(withoutLayerNumbers(block), row, col);
   }
 
   /** Write a block of values into the grid from (row, col); what does not fit is dropped. */
@@ -105,6 +105,17 @@ export class LayerGrid {
   clear() {
     this.inputs.flat().forEach((cell) => { cell.value = ""; });
   }
+}
+
+/**
+ * A block copied together with its layer-number column (1, 2, 3, ... first, then speed and
+ * direction) is pasted without that column: the grid has its own layer numbers.
+ */
+export function withoutLayerNumbers(block) {
+  if (block.length < 2 || !block.every((cells) => cells.length >= 3)) return block;
+  const first = block.map((cells) => Number(cells[0]));
+  const counting = first.every((n, i) => Number.isInteger(n) && n === first[0] + i);
+  return counting ? block.map((cells) => cells.slice(1)) : block;
 }
 
 /** Lines of a spreadsheet block: tabs separate cells (or commas / semicolons when no tabs). */

@@ -16,6 +16,7 @@ const NEEDS = {
   build_table: "engineer",
   run_analysis: "engineer",
   check_setting: "operator",
+  manage_tokens: "admin",
   cancel_job: "engineer",
 };
 

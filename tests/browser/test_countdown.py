@@ -108,6 +108,18 @@ def test_paste_a_block_and_enter_moves_down(console, table_id: int) -> None:
     }""", ["[data-field='layers.0.speed']", block + "\n"])
     assert page.input_value("[data-field='layers.0.speed']") == "10"
     assert page.input_value("[data-field='layers.19.from_deg']") == "238"
+    # copied with its layer-number column: the numbers are left out
+    numbered = "\n".join(f"{k}\t{v}\t{d}" for k, v, d in zip(range(1, 21), range(10, 30), range(200, 240, 2),
+                                                             strict=True))
+    page.fill("[data-field='layers.0.speed']", "")
+    page.evaluate("""([selector, text]) => {
+        const data = new DataTransfer();
+        data.setData("text/plain", text);
+        document.querySelector(selector).dispatchEvent(new ClipboardEvent("paste",
+            { clipboardData: data, bubbles: true, cancelable: true }));
+    }""", ["[data-field='layers.0.speed']", numbered])
+    assert page.input_value("[data-field='layers.0.speed']") == "10"
+    assert page.input_value("[data-field='layers.0.from_deg']") == "200"
     # Enter goes down the column; correct layers 3 and 4 that way
     page.click("[data-field='layers.2.speed']")
     page.keyboard.type("15")

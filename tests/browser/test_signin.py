@@ -30,3 +30,27 @@ def test_a_viewer_is_not_offered_computations(console, paper_table_id: int) -> N
     page.click("#sign-out")
     console.wait_ready("signin")
     console.shot("signin")
+
+
+def test_an_admin_creates_a_token_that_signs_in(console) -> None:
+    page = console.page
+    console.sign_in("admin")
+    page.click("#nav a[data-page='tokens']")
+    console.wait_ready("tokens")
+    page.fill("#token-name", "night-shift")
+    page.select_option("#token-role", "operator")
+    page.click("#token-form button[type=submit]")
+    token = page.locator("#new-token").inner_text()
+    assert page.locator("#token-list tr[data-name='night-shift']").count() == 1
+    console.shot("tokens")
+    # a bad name is refused at its field
+    page.fill("#token-name", "no spaces please")
+    page.click("#token-form button[type=submit]")
+    assert page.locator(".field:has(#token-name) .field-error").count() == 1
+    page.click("#sign-out")
+    page.fill("#token", token)
+    page.click("#signin-form button[type=submit]")
+    console.wait_ready("countdown")
+    assert page.inner_text("#who-name") == "night-shift"
+    # an operator is not offered the tokens page
+    assert page.locator("#nav a[data-page='tokens']").is_hidden()

@@ -159,7 +159,8 @@ async function showTable(detail, id) {
         h("dt", {}, "Settings"), h("dd", {}, Object.entries(data.settings ?? {}).map(([k, v]) => `${k} ${JSON.stringify(v)}`).join(" · ")),
         (data.notes ?? []).length ? [h("dt", {}, "Notes"), h("dd", {}, h("ul", {}, data.notes.map((n) => h("li", {}, n))))] : null),
       h("h3", {}, "Compensation table (Figure 12)"), els.fig12),
-    sens ? h("section", { class: "panel" }, h("h2", {}, "Wind sensitivity (Figure 13)"), els.sens,
+    sens ? h("section", { class: "panel" }, h("h2", {}, "Wind sensitivity (Figure 13)"),
+      h("div", { class: "cols" }, els.sens, layersTable(data.layers ?? sens.layers)),
       h("p", { id: "sensitivity-summary" }, `t_e ${num(sens.t_e_s, 2)} s, h_e ${num(sens.h_e_m, 0)} m (${num(heightIn(sens.h_e_m, "ft"), 0)} ft), ` +
         `threshold ${num(100 * sens.threshold, 2)} %, gust ${num(sens.gust_speed_m_s, 2)} m/s, ${sens.layers?.weight?.length ?? 0} layers.`))
       : null,
@@ -172,6 +173,17 @@ async function showTable(detail, id) {
   if (sens) drawSensitivity(els.sens, sens);
   if ((data.runs ?? []).length) drawRuns(els, data.runs, nominal);
   if (data.mode === "exact") drawResiduals(els.residuals, data, unit);
+}
+
+function layersTable(layers) {
+  if (!layers?.bottom_m) return h("p", { class: "muted" }, "No layers.");
+  return h("div", { style: "max-height:32rem; overflow-y:auto" }, h("table", { class: "data", id: "layers-table" },
+    h("thead", {}, h("tr", {}, ["Layer", "Bottom (ft)", "Top (ft)", "Bottom (m)", "Top (m)", "Weight"].map((x) => h("th", { class: "num" }, x)))),
+    h("tbody", {}, layers.bottom_m.map((b, i) => h("tr", {},
+      h("td", { class: "num" }, String(i + 1)), h("td", { class: "num" }, num(heightIn(b, "ft"), 0)),
+      h("td", { class: "num" }, num(heightIn(layers.top_m[i], "ft"), 0)), h("td", { class: "num" }, num(b, 1)),
+      h("td", { class: "num" }, num(layers.top_m[i], 1)), h("td", { class: "num" }, num(layers.weight[i], 4)))))),
+    h("p", { class: "muted" }, `${layers.kind === "fixed" ? "Fixed-altitude" : "Equal-weight"} layers.`));
 }
 
 function countUnsolved(data) {
