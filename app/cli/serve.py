@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from typing import Annotated
 
 import typer
@@ -23,8 +24,6 @@ def serve(host: Annotated[str, typer.Option(help="address to listen on")] = "127
               help="API server processes sharing the port (default WINDCOMP_API_PROCESSES or 1)")] = None,
           ) -> None:
     """Start the API, the console (at /) and the job pool. Settings come from WINDCOMP_* variables."""
-    import os
-
     import uvicorn
 
     from app.main import create_app, prepare_database
@@ -38,11 +37,57 @@ def serve(host: Annotated[str, typer.Option(help="address to listen on")] = "127
         uvicorn.run(create_app(settings), host=host, port=port, log_level="info", access_log=False)
         return
     # Several processes: migrate and bootstrap once here (the first token is printed once), then
-    # each process builds its app from the environment.
+    # start the API processes, each building its app from the environment.
     prepare_database(settings).dispose()
-    os.environ["WINDCOMP_WORKERS"] = str(settings.workers)
-    uvicorn.run("app.main:app_from_environment", factory=True, workers=processes, host=host, port=port,
-                log_level="info", access_log=False)
+    _run_processes(host, port, processes, settings.workers)
+
+
+def _run_processes(host: str, port: int, processes: int, workers: int) -> None:
+    """Run `processes` API servers, each on its own SO_REUSEPORT socket so that the kernel spreads
+    new connections evenly over them (one shared socket lets one busy process take most of them),
+    and stop them when this process is told to stop."""
+    import multiprocessing
+    import signal
+    import time
+
+    context = multiprocessing.get_context("spawn")
+    children = [context.Process(target=_api_process, args=(host, port, workers), name=f"windcomp-api-{i}")
+                for i in range(processes)]
+    for child in children:
+        child.start()
+    stop_requested: list[float] = []
+
+    def request_stop(_signum: int, _frame: object) -> None:
+        stop_requested.append(time.monotonic())
+
+    signal.signal(signal.SIGTERM, request_stop)
+    signal.signal(signal.SIGINT, request_stop)
+    forwarded = False
+    while any(child.is_alive() for child in children):
+        for child in children:
+            child.join(timeout=0.2)
+        # Ctrl+C reaches every process of the group; `docker stop` only this one: pass it on when
+        # the servers have not begun to stop on their own within a second.
+        if stop_requested and not forwarded and time.monotonic() - stop_requested[0] > 1.0:
+            for child in children:
+                if child.is_alive() and child.pid is not None:
+                    os.kill(child.pid, signal.SIGTERM)
+            forwarded = True
+
+
+def _api_process(host: str, port: int, workers: int) -> None:
+    import socket
+
+    import uvicorn
+
+    os.environ["WINDCOMP_WORKERS"] = str(workers)
+    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEPORT, 1)
+    sock.bind((host, port))
+    config = uvicorn.Config("app.main:app_from_environment", factory=True, log_level="info",
+                            access_log=False)
+    uvicorn.Server(config).run(sockets=[sock])
 
 
 def _sessions():  # type: ignore[no-untyped-def]
