@@ -41,12 +41,14 @@ def test_an_admin_creates_a_token_that_signs_in(console) -> None:
     page.select_option("#token-role", "operator")
     page.click("#token-form button[type=submit]")
     token = page.locator("#new-token").inner_text()
-    assert page.locator("#token-list tr[data-name='night-shift']").count() == 1
+    page.wait_for_selector("#token-list tr[data-name='night-shift']")
     console.shot("tokens")
     # a bad name is refused at its field
     page.fill("#token-name", "no spaces please")
     page.click("#token-form button[type=submit]")
-    assert page.locator(".field:has(#token-name) .field-error").count() == 1
+    name_error = page.locator(".field:has(#token-name) .field-error")
+    name_error.wait_for()
+    assert "name" in name_error.inner_text() or "pattern" in name_error.inner_text()
     page.click("#sign-out")
     page.fill("#token", token)
     page.click("#signin-form button[type=submit]")
