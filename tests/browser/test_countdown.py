@@ -87,10 +87,19 @@ def test_type_the_layer_winds_of_a_day_and_read_the_setting(console, table_id: i
     assert entry["created_by"] == "operator-1"
     card = page.inner_text("#launch-card")
     assert "operator-1" in card and "testrocket version 1" in card and f"#{entry_id}" in card
+    assert page.locator("#outdated").count() == 0
     console.shot("countdown-layers")
     page.emulate_media(media="print")
     console.shot("countdown-launch-card")
     page.emulate_media(media="screen")
+    # a wind typed after the computation: the answer on screen says it is not for it
+    page.fill("[data-field='layers.4.speed']", "30")
+    page.wait_for_selector("#outdated")
+    assert "NOT FOR THE CURRENT ENTRIES" in page.inner_text("#answer")
+    page.emulate_media(media="print")
+    assert "NOT FOR THE CURRENT ENTRIES" in page.inner_text("#launch-card")
+    page.emulate_media(media="screen")
+    console.shot("countdown-outdated")
 
 
 def test_paste_a_block_and_enter_moves_down(console, table_id: int) -> None:

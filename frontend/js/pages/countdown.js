@@ -51,6 +51,11 @@ export async function render(main) {
       : h("p", { class: "muted" }, `Your role (${session.role}) may read settings but not compute them.`));
   els.form.addEventListener("submit", (event) => { event.preventDefault(); compute(els); });
   els.form.addEventListener("grid-submit", () => { if (offered) compute(els); });
+  // an answer on screen must never pass for one of winds typed after it
+  const outdate = () => markOutdated(els);
+  els.form.addEventListener("input", outdate);
+  els.form.addEventListener("grid-change", outdate);
+  els.firing.addEventListener("input", outdate);
 
   put(main,
     h("div", { class: "row", style: "justify-content:space-between" }, h("h1", {}, "Countdown")),
@@ -87,6 +92,7 @@ export async function render(main) {
     state.grid?.setSpeedUnit(unit);
     renderGrid(els, { keepValues: true });
     if (state.result) renderAnswer(els);
+    markOutdated(els, "the speed unit was changed after this computation: the typed numbers now mean " + unit);
   }
 
   function setSource(source) {
@@ -95,6 +101,7 @@ export async function render(main) {
     els.gridBox.hidden = source !== "layers";
     els.soundingBox.hidden = source !== "sounding";
     clearErrors(els.form);
+    markOutdated(els, "the wind source was changed after this computation");
   }
   return () => {};
 }
@@ -325,6 +332,14 @@ async function compute(els) {
 }
 
 // -- showing the answer ----------------------------------------------------------------------
+function markOutdated(els, why = "the entries were changed after this computation") {
+  if (!state.result || els.answer.querySelector("#outdated")) return;
+  els.answer.classList.add("outdated");
+  const text = `NOT FOR THE CURRENT ENTRIES: ${why}. Compute again.`;
+  els.answer.querySelector(".answer")?.before(h("p", { class: "flag bad", id: "outdated" }, text));
+  els.card.prepend(h("p", { class: "big" }, text)); // a printed card says so too
+}
+
 // The service answers in SI (m/s); speeds are shown in the operator's unit.
 function inUnit(valueMS) {
   return valueMS === undefined || valueMS === null ? undefined : speedIn(valueMS, state.unit);
@@ -361,6 +376,7 @@ function renderAnswer(els, pending) {
         r.sounding_id ? "Check this setting through the sounding" : "Check this setting through the weighted wind") : null,
       h("span", { class: "muted", id: "logged" }, `Logged as entry #${r.id} at ${when(r.created_at)} by ${r.created_by}.`)));
   }
+  els.answer.classList.remove("outdated");
   fill(els.answer, ...children);
   renderLaunchCard(els);
   drawCharts(els);
