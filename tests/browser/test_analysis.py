@@ -68,6 +68,8 @@ def test_the_note_mode_runs_are_plotted(console, paper_table_id: int) -> None:
     page.wait_for_selector(f"#table-summary h2:has-text('Table #{paper_table_id}')")
     for chart in ("runs-head", "runs-elevation", "runs-psi-pitch", "runs-psi-yaw", "sensitivity"):
         page.wait_for_selector(f"#chart-{chart}[data-drawn='true']", timeout=60_000)
+    # the note's curves where the service evaluates them, else the page says that it does not
+    page.wait_for_selector("#chart-pitch-over[data-drawn='true'], #curves-note:has-text('figures')")
     console.shot("analysis-paper-table")
 
 

@@ -142,6 +142,10 @@ async function showTable(detail, id) {
     sens: h("div", { id: "chart-sensitivity", class: "chart tall" }),
     runsHead: h("div", { id: "chart-runs-head" }), runsElevation: h("div", { id: "chart-runs-elevation" }),
     runsPitch: h("div", { id: "chart-runs-psi-pitch" }), runsYaw: h("div", { id: "chart-runs-psi-yaw" }),
+    curvesNote: h("p", { class: "muted", id: "curves-note" }),
+    pitchOver: h("div", { id: "chart-pitch-over" }), compElevation: h("div", { id: "chart-compensating-elevation" }),
+    elevationMap: h("div", { id: "chart-elevation-map" }), psiElevation: h("div", { id: "chart-psi-elevation" }),
+    psiYaw: h("div", { id: "chart-psi-gamma-y" }),
     residuals: h("div", { id: "chart-residuals" }),
   };
   const nominal = data.nominal ?? {};
@@ -166,12 +170,14 @@ async function showTable(detail, id) {
       : null,
     (data.runs ?? []).length ? h("section", { class: "panel" },
       h("h2", {}, "The note's runs (Figures 5 to 11)"),
-      h("p", { class: "muted" }, "Run points at t_e as the service stored them with the table (Table I shape)."),
-      h("div", { class: "charts" }, els.runsHead, els.runsElevation, els.runsPitch, els.runsYaw)) : null,
+      h("p", { class: "muted" }, "Run points at t_e as the service stored them with the table (Table I shape); " +
+        "the curves are the note's procedure as the service evaluates it."), els.curvesNote,
+      h("div", { class: "charts" }, els.runsHead, els.runsElevation, els.runsPitch, els.runsYaw,
+        els.pitchOver, els.compElevation, els.elevationMap, els.psiElevation, els.psiYaw)) : null,
     data.mode === "exact" ? h("section", { class: "panel" }, h("h2", {}, "Exact mode: residuals at t_e"), els.residuals) : null);
   drawFig12(els.fig12, data, unit);
   if (sens) drawSensitivity(els.sens, sens);
-  if ((data.runs ?? []).length) drawRuns(els, data.runs, nominal);
+  if ((data.runs ?? []).length) drawRuns(els, data.runs, nominal, await paperCurves(t.id, els.curvesNote));
   if (data.mode === "exact") drawResiduals(els.residuals, data, unit);
 }
 
@@ -216,15 +222,42 @@ function drawSensitivity(el, sens) {
     y: "S (fraction of the largest response)", xlog: true, shapes: layerLines });
 }
 
-function drawRuns(els, runs, nominal) {
+/**
+ * The note's curves through the runs, evaluated by the service (its PCHIP interpolants, steps 1 to
+ * 7 of the procedure): GET /api/tables/{id}/figures, expected as
+ *   head_wind:               {signed_speed_m_s[], gamma_p_te_deg[]}         gamma_p(t_e) at eps0
+ *   pitch_over:              {elevation_deg[], curves: [{signed_speed_m_s, pitch_over_deg[]}]}
+ *   compensating_elevation:  {signed_speed_m_s[], elevation_deg[]}           step 3
+ *   elevation_map:           {gamma_p_te_deg[], elevation_deg[]}             step 4
+ *   psi: [{speed_m_s, psi_w_deg[], gamma_p_te_deg[], gamma_y_prime_te_deg[], elevation_deg[], gamma_y_deg[]}]
+ * Without the route the run points are shown alone, and the page says so.
+ */
+async function paperCurves(tableId, note) {
+  try {
+    return await get(`/api/tables/${encodeURIComponent(tableId)}/figures`);
+  } catch (err) {
+    note.textContent = err.status === 404 || err.status === 405
+      ? "The service does not evaluate the note's curves for this table (GET /api/tables/{id}/figures): run points only."
+      : `The note's curves are unavailable: ${err.message}`;
+    return null;
+  }
+}
+
+const FT_S = (m_s) => speedIn(m_s, "ft/s");
+
+function drawRuns(els, runs, nominal, curves) {
   const eps0 = nominal.elevation_deg;
   const atNominal = runs.filter((r) => Math.abs(r.launch_elevation_deg - eps0) < 1e-6);
   const headTail = atNominal.filter((r) => r.psi_w_deg === 0 || r.psi_w_deg === 180 || r.profile_m_s === 0)
     .map((r) => ({ ...r, signed_ft_s: r.psi_w_deg === 180 ? -r.profile_ft_s : r.profile_ft_s }))
     .sort((a, b) => a.signed_ft_s - b.signed_ft_s);
-  lineChart(els.runsHead, [{ label: `at ${num(eps0, 1)} deg`, x: headTail.map((r) => r.signed_ft_s),
-    y: headTail.map((r) => r.gamma_p_te_deg), mode: "markers" }],
-  { title: "γp(t_e) against head wind at the nominal elevation", x: "head wind (ft/s; negative: tail wind)", y: "γp(t_e) (deg)" });
+  const headSeries = [{ label: `runs at ${num(eps0, 1)} deg`, x: headTail.map((r) => r.signed_ft_s),
+    y: headTail.map((r) => r.gamma_p_te_deg), mode: "markers" }];
+  if (curves?.head_wind) {
+    headSeries.push({ label: "the note's curve", x: curves.head_wind.signed_speed_m_s.map(FT_S), y: curves.head_wind.gamma_p_te_deg });
+  }
+  lineChart(els.runsHead, headSeries,
+    { title: "γp(t_e) against head wind at the nominal elevation", x: "head wind (ft/s; negative: tail wind)", y: "γp(t_e) (deg)" });
 
   const bySpeed = new Map();
   for (const r of runs) {
@@ -242,14 +275,42 @@ function drawRuns(els, runs, nominal) {
     x: "launcher elevation (deg)", y: "γp(t_e) (deg)" });
 
   const speeds = [...new Set(atNominal.filter((r) => r.profile_m_s > 0).map((r) => r.profile_ft_s))].sort((a, b) => a - b);
-  const psiSeries = (key) => speeds.map((v, i) => {
+  const psiSeries = (key) => speeds.flatMap((v, i) => {
     const rs = atNominal.filter((r) => r.profile_ft_s === v).sort((a, b) => a.psi_w_deg - b.psi_w_deg);
-    return { label: `${num(v, 0)} ft/s`, x: rs.map((r) => r.psi_w_deg), y: rs.map((r) => r[key]), mode: "markers", colour: COLOURS[i % COLOURS.length] };
+    const colour = COLOURS[i % COLOURS.length];
+    const out = [{ label: `${num(v, 0)} ft/s`, x: rs.map((r) => r.psi_w_deg), y: rs.map((r) => r[key]), mode: "markers", colour }];
+    const curve = curves?.psi?.find((c) => Math.abs(FT_S(c.speed_m_s) - v) < 0.05);
+    if (curve) out.push({ label: `${num(v, 0)} ft/s curve`, x: curve.psi_w_deg, y: curve[key], colour });
+    return out;
   });
   lineChart(els.runsPitch, psiSeries("gamma_p_te_deg"), { title: "γp(t_e) against ψw at the nominal elevation",
     x: "ψw = α − θw (deg; 0 head wind)", y: "γp(t_e) (deg)" });
   lineChart(els.runsYaw, psiSeries("gamma_y_prime_te_deg"), { title: "γy′(t_e) against ψw at the nominal elevation",
     x: "ψw = α − θw (deg; 0 head wind)", y: "γy′(t_e) (deg)" });
+  const later = [els.pitchOver, els.compElevation, els.elevationMap, els.psiElevation, els.psiYaw];
+  if (!curves) { later.forEach((el) => { el.hidden = true; }); return; }
+  if (curves.pitch_over) {
+    lineChart(els.pitchOver, curves.pitch_over.curves.map((c) => ({ label: `${num(FT_S(c.signed_speed_m_s), 0)} ft/s head`,
+      x: curves.pitch_over.elevation_deg, y: c.pitch_over_deg })),
+    { title: "Pitch-over ε − γp(t_e) against launcher elevation", x: "launcher elevation (deg)", y: "pitch-over (deg)" });
+  }
+  if (curves.compensating_elevation) {
+    lineChart(els.compElevation, [{ label: "compensating elevation", x: curves.compensating_elevation.signed_speed_m_s.map(FT_S),
+      y: curves.compensating_elevation.elevation_deg }],
+    { title: "Elevation that compensates a head or tail wind", x: "head wind (ft/s; negative: tail wind)", y: "elevation (deg)" });
+  }
+  if (curves.elevation_map) {
+    lineChart(els.elevationMap, [{ label: "map", x: curves.elevation_map.gamma_p_te_deg, y: curves.elevation_map.elevation_deg }],
+      { title: "Compensating elevation against γp(t_e) flown at the nominal elevation", x: "γp(t_e) at ε0 (deg)", y: "elevation (deg)" });
+  }
+  if (curves.psi) {
+    const per = (key) => curves.psi.map((c, i) => ({ label: `${num(FT_S(c.speed_m_s), 0)} ft/s`, x: c.psi_w_deg, y: c[key],
+      colour: COLOURS[i % COLOURS.length] }));
+    lineChart(els.psiElevation, per("elevation_deg"), { title: "Compensating elevation against ψw",
+      x: "ψw (deg; 0 head wind)", y: "elevation (deg)" });
+    lineChart(els.psiYaw, per("gamma_y_deg"), { title: "Ground-track deviation γy after compensation against ψw",
+      x: "ψw (deg; 0 head wind)", y: "γy (deg)" });
+  }
 }
 
 function drawResiduals(el, data, unit) {
