@@ -7,14 +7,13 @@ export const session = { name: "", role: "", signedIn: false };
 
 // The service orders its roles viewer < operator < engineer < admin, each allowed what those below
 // may do: viewer reads; operator uploads soundings and computes settings; engineer manages
-// vehicles, builds tables and runs analyses; admin manages tokens.
+// vehicles and builds tables; admin manages tokens.
 const RANK = { viewer: 0, operator: 1, engineer: 2, admin: 3 };
 const NEEDS = {
   compute: "operator",
   upload_sounding: "operator",
   upload_vehicle: "engineer",
   build_table: "engineer",
-  run_analysis: "engineer",
   check_setting: "operator",
   manage_tokens: "admin",
   cancel_job: "engineer",
@@ -29,8 +28,8 @@ export function can(action) {
 export async function signIn(token = storedToken()) {
   const me = await api("GET", "/api/me", { token });
   storeToken(token);
-  session.name = me.name ?? me.token_name ?? "";
-  session.role = me.role ?? "";
+  session.name = me.name;
+  session.role = me.role;
   session.signedIn = true;
   return me;
 }

@@ -1,6 +1,7 @@
-// Speed units offered to the operator. The service converts (POST /api/compensations takes the
-// unit and answers with keys that carry it); the factors here only label the table's design
-// speeds, which the service stores in m/s. They are the constants of app/core/units.py.
+// Speed units offered to the operator. Typed winds go to the service in the operator's unit
+// (speed_ft_s, speed_m_s or speed_kt) and the service converts them; its answers are in SI
+// (m/s, m), and the factors here only express those for display. They are the constants of
+// app/core/units.py.
 
 export const SPEED_UNITS = ["ft/s", "m/s", "kt"];
 
@@ -28,9 +29,8 @@ export function heightIn(valueM, unit) {
   return valueM / M_PER[unit];
 }
 
-/** The list inside a list answer, whatever its envelope ([...], {items}, {vehicles}, ...). */
-export function listOf(answer, key) {
-  if (Array.isArray(answer)) return answer;
-  if (!answer || typeof answer !== "object") return [];
-  return answer[key] ?? answer.items ?? answer.results ?? answer.data ?? [];
+/** A list answer of the service (the list routes answer with a JSON array). */
+export function listOf(answer, what) {
+  if (!Array.isArray(answer)) throw new Error(`the service did not answer with a list of ${what}`);
+  return answer;
 }
