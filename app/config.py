@@ -56,6 +56,10 @@ class Settings(BaseSettings):
     direct_wait_s: float = 60.0
     #: how long a checked bearer token is trusted without asking the database again (s)
     token_cache_s: float = 5.0
+    #: after start, exempt the long-lived objects from full garbage collections (gc.freeze): they
+    #: otherwise stall requests every few seconds; tests that build many apps in one process turn
+    #: it off
+    gc_freeze: bool = True
     #: print the generated first admin token (the CLI turns this off for tests)
     print_first_token: bool = True
 

@@ -94,8 +94,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.state.windcomp = state
         # Everything imported and built so far (numba, numpy, SQLAlchemy, the app) lives as long as
         # the process: keep it out of the collector's full passes, which otherwise stall requests.
-        gc.collect()
-        gc.freeze()
+        if settings.gc_freeze:
+            gc.collect()
+            gc.freeze()
         try:
             yield
         finally:
