@@ -1,6 +1,8 @@
 """The service: create_app(settings) builds the FastAPI app; its lifespan opens the database,
 applies the migrations, installs the first admin token and the bundled vehicles, starts the
-executor and recovers the jobs a previous run left unfinished.
+executor and, in the leading process (app.jobs.leader), recovers the jobs a previous run left
+unfinished and watches for stalled ones. app_from_environment() is the same for each of several
+server processes (`windcomp serve --api-processes N`).
 
 The console (frontend/) is served at /, and plotly.js from the installed plotly package at
 /vendor/plotly.min.js (no CDN: the range network may have no internet)."""
