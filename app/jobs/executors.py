@@ -65,6 +65,8 @@ class ProcessExecutor:
     def __init__(self, workers: int = 2):
         self.workers = max(1, workers)
         self._pool = self._new_pool()
+        for _ in range(self.workers):  # start the workers now, not at the first job of a countdown
+            self._pool.submit(warm_up)
 
     def _new_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
@@ -88,6 +90,11 @@ class ProcessExecutor:
         self._pool.shutdown(wait=False, cancel_futures=True)
         for process in processes:
             process.kill()  # SIGKILL: the workers ignore SIGINT and SIGTERM (see _ignore_stop_signals)
+
+
+def warm_up() -> None:
+    """Import what the jobs need (numpy, numba, the method), so that the first job starts at once."""
+    import app.jobs.tasks  # noqa: F401
 
 
 def _ignore_stop_signals() -> None:
