@@ -121,6 +121,17 @@ function bestControl(controls, path) {
   return best;
 }
 
+/**
+ * A typed value as the service should see it: a number when the text is one (a decimal comma is
+ * taken as a point), null when blank, else the text itself, for the service to refuse by field.
+ */
+export function typed(text) {
+  const trimmed = String(text ?? "").trim();
+  if (trimmed === "") return null;
+  const value = Number(trimmed.replace(",", "."));
+  return Number.isFinite(value) ? value : trimmed;
+}
+
 /** A number with a fixed count of decimals, or an en dash when missing. */
 export function num(value, decimals = 1) {
   if (value === undefined || value === null || Number.isNaN(Number(value))) return "–";

@@ -4,11 +4,12 @@
 // setting through a wind (Figure 15) with its trajectory. All numbers come from the service.
 
 import { ApiError, api, get } from "../api.js";
-import { COLOURS, compensationChart, lineChart, placeholder } from "../charts.js";
-import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
+import { COLOURS, compensationChart, lineChart } from "../charts.js";
+import { banner, clearErrors, field, fill, h, num, put, showErrors, typed, when } from "../dom.js";
 import { cancelJob, followJob, progressBar } from "../jobs.js";
+import { checkPanel } from "./analysis-check.js";
 import { can, session } from "../session.js";
-import { SPEED_UNITS, heightIn, listOf, speedIn } from "../units.js";
+import { heightIn, listOf, speedIn } from "../units.js";
 
 let following = null;
 
@@ -74,12 +75,12 @@ function buildPanel(vehicles, onBuilt) {
     bar.element.hidden = false;
     bar.set(0, "submitting…");
     // values go as typed: the service refuses what is not a number, at its field
-    const body = { vehicle: vehicle.value, mode: mode.value, direction_step_deg: numberOrText(step.value.trim()),
-      refine_tol_deg: numberOrText(refine.value.trim()) };
-    if (te.value.trim()) body.t_e_s = numberOrText(te.value.trim());
+    const body = { vehicle: vehicle.value, mode: mode.value, direction_step_deg: typed(step.value.trim()),
+      refine_tol_deg: typed(refine.value.trim()) };
+    if (te.value.trim()) body.t_e_s = typed(te.value.trim());
     if (mode.value === "exact") {
-      body.tol_deg = numberOrText(tol.value.trim());
-      if (speeds.value.trim()) body.speeds_m_s = speeds.value.split(/[,;\s]+/).filter(Boolean).map(numberOrText);
+      body.tol_deg = typed(tol.value.trim());
+      if (speeds.value.trim()) body.speeds_m_s = speeds.value.split(/[,;\s]+/).filter(Boolean).map(typed);
     } else if (runs.files.length) {
       body.runs_csv = await runs.files[0].text();
     }
@@ -110,11 +111,6 @@ function buildPanel(vehicles, onBuilt) {
     }
   });
   return form;
-}
-
-function numberOrText(text) {
-  const value = Number(text);
-  return Number.isFinite(value) && text !== "" ? value : text;
 }
 
 // -- stored tables -------------------------------------------------------------------------------
@@ -322,89 +318,4 @@ function drawResiduals(el, data, unit) {
     series.push({ label: `${label} azimuth`, x: row.relative_direction_deg, y: row.residual_azimuth_deg.map(Math.abs), dash: "dot", colour: COLOURS[i % COLOURS.length] });
   });
   return lineChart(el, series, { title: "|residual| at t_e of each grid point", x: "Λ − θw (deg)", y: "|residual| (deg)", ylog: true });
-}
-
-// -- the check of a setting -----------------------------------------------------------------------
-function checkPanel(vehicles) {
-  const vehicle = h("select", { id: "check-vehicle" }, vehicles.map((v) => h("option", { value: v.name }, v.name)));
-  const elevation = h("input", { type: "text", id: "check-elevation", size: 8 });
-  const azimuth = h("input", { type: "text", id: "check-azimuth", size: 8 });
-  const speed = h("input", { type: "text", id: "check-speed", size: 8 });
-  const units = h("select", { id: "check-units" }, SPEED_UNITS.map((u) => h("option", { value: u }, u)));
-  const from = h("input", { type: "text", id: "check-from", size: 8 });
-  const sounding = h("input", { type: "text", id: "check-sounding", size: 6, placeholder: "none" });
-  const result = h("div", { id: "check-result" });
-  const traj = { side: h("div", { id: "chart-trajectory" }), ground: h("div", { id: "chart-ground-track" }) };
-  const form = h("form", { class: "panel", id: "check-form", novalidate: true },
-    h("h2", {}, "Check a setting (Figure 15)"),
-    h("p", { class: "muted" }, "Fly a launcher setting through a design wind or a stored sounding: the errors at t_e against the nominal flight, and the older dispersion-angle answer beside it."),
-    h("div", { class: "row" },
-      field("Vehicle", vehicle, { name: "vehicle" }),
-      field("Elevation", elevation, { name: "elevation_deg", unit: "deg" }),
-      field("Azimuth", azimuth, { name: "azimuth_deg", unit: "deg true" }),
-      field("Design wind speed", speed, { name: "wind_speed", unit: "surface" }),
-      field("Units", units, { name: "units" }),
-      field("Wind from", from, { name: "wind_from_deg", unit: "deg true" }),
-      field("or sounding #", sounding, { name: "sounding_id" }),
-      h("button", { type: "submit", class: "primary", id: "check" }, "Check")),
-    h("div", { class: "form-errors", hidden: true }), result, h("div", { class: "charts" }, traj.side, traj.ground));
-  // a setting handed over by the countdown page ("check this setting")
-  const handed = JSON.parse(sessionStorage.getItem("windcomp.check") || "null");
-  if (handed) {
-    sessionStorage.removeItem("windcomp.check");
-    vehicle.value = handed.vehicle;
-    elevation.value = handed.elevation_deg.toFixed(3);
-    azimuth.value = handed.azimuth_deg.toFixed(3);
-    if (handed.sounding_id) sounding.value = String(handed.sounding_id);
-    else { units.value = handed.units; speed.value = handed.wind_speed.toFixed(2); from.value = handed.wind_from_deg.toFixed(1); }
-    setTimeout(() => form.scrollIntoView(), 0);
-  }
-  form.addEventListener("submit", async (event) => {
-    event.preventDefault();
-    clearErrors(form);
-    const body = { vehicle: vehicle.value, elevation_deg: numberOrText(elevation.value.trim()),
-      azimuth_deg: numberOrText(azimuth.value.trim()), units: units.value };
-    if (sounding.value.trim()) body.sounding_id = numberOrText(sounding.value.trim());
-    else { body.wind_speed = numberOrText(speed.value.trim()); body.wind_from_deg = numberOrText(from.value.trim()); }
-    fill(result, h("p", { class: "muted" }, "Flying…"));
-    try {
-      const accepted = await api("POST", "/api/checks", { json: body });
-      // the answer comes at once when the job ends within the service's wait, else follow the job
-      const answer = accepted.result ?? (await followJob(accepted.job_id, (job) => fill(result,
-        h("p", { class: "muted" }, `Flying… ${Math.round(100 * job.progress)} % ${job.message}`))).promise).result;
-      showCheck(result, traj, answer);
-    } catch (err) {
-      fill(result);
-      showErrors(form, err);
-    }
-  });
-  return form;
-}
-
-function showCheck(result, traj, answer) {
-  const checks = answer.check;
-  const older = answer.older_method;
-  const rows = [["this setting", checks]];
-  if (older) rows.push(["older method (dispersion angles)", older]);
-  const nominal = answer.nominal ?? {};
-  fill(result, h("p", {}, `Against the nominal flight: γp* ${num(nominal.gamma_p_te_deg, 2)} deg and azimuth ${num(nominal.azimuth_deg, 1)} deg at t_e ${num(nominal.t_e_s, 2)} s.`),
-    h("table", { class: "data", id: "check-table" },
-    h("thead", {}, h("tr", {}, ["", "Elevation (deg)", "Azimuth (deg true)", "Δγp at t_e (deg)", "ΔA at t_e (deg)", "Warnings"].map((x) => h("th", {}, x)))),
-    h("tbody", {}, rows.map(([label, c]) => h("tr", {}, h("th", {}, label), h("td", { class: "num" }, num(c.launcher_elevation_deg, 2)),
-      h("td", { class: "num" }, num(c.launcher_azimuth_deg, 2)), h("td", { class: "num" }, num(c.delta_gamma_p_deg, 3)),
-      h("td", { class: "num" }, num(c.delta_azimuth_deg, 3)), h("td", {}, (c.warnings ?? []).join("; ") || "none"))))));
-  const t = answer.trajectory;
-  if (t?.altitude_m) {
-    const north = t.north_m ?? t.position_m?.map((p) => p[0]);
-    const east = t.east_m ?? t.position_m?.map((p) => p[1]);
-    const range = t.downrange_m ?? t.range_m;
-    lineChart(traj.side, [{ label: "flight", x: (range ?? east).map((v) => v / 1000), y: t.altitude_m.map((v) => v / 1000) }],
-      { title: "Trajectory", x: range ? "downrange (km)" : "east (km)", y: "altitude (km)" });
-    if (north && east) {
-      lineChart(traj.ground, [{ label: "ground track", x: east.map((v) => v / 1000), y: north.map((v) => v / 1000) }],
-        { title: "Ground track", x: "east (km)", y: "north (km)" });
-    }
-  } else {
-    placeholder(traj.side, "The service returned no trajectory for this check.");
-  }
 }

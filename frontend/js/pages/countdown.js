@@ -3,7 +3,7 @@
 // directly against the measured wind, and logs the computation. This page shows its answer.
 
 import { ApiError, api, get } from "../api.js";
-import { banner, clearErrors, field, fill, h, num, put, showErrors, when } from "../dom.js";
+import { banner, clearErrors, field, fill, h, num, put, showErrors, typed, when } from "../dom.js";
 import { LayerGrid } from "../grid.js";
 import { followJob } from "../jobs.js";
 import { can, session } from "../session.js";
@@ -173,7 +173,7 @@ function renderGrid(els, { keepValues = false } = {}) {
 // -- computing -----------------------------------------------------------------------------
 function requestBody(els) {
   const body = { table_id: Number(state.table?.id), direct: els.direct.checked };
-  if (els.firing.value.trim()) body.firing_azimuth_deg = asNumber(els.firing.value.trim());
+  if (els.firing.value.trim()) body.firing_azimuth_deg = typed(els.firing.value.trim());
   if (state.source === "sounding") {
     body.sounding_id = state.sounding?.id ?? null;
     return body;
@@ -181,15 +181,10 @@ function requestBody(els) {
   // the speed goes in the unit the operator typed (speed_ft_s, speed_m_s or speed_kt); values go
   // as typed: what is not a number is refused by the service, at its field
   const key = `speed_${suffix(state.unit)}`;
-  body.layers = state.grid.values().map((v, i) => ({ layer: i + 1, [key]: asNumber(v.speed), from_deg: asNumber(v.from) }));
+  body.layers = state.grid.values().map((v, i) => ({ layer: i + 1, [key]: typed(v.speed), from_deg: typed(v.from) }));
   return body;
 }
 
-function asNumber(text) {
-  if (text === "") return null;
-  const value = Number(text.replace(",", "."));
-  return Number.isFinite(value) ? value : text;
-}
 
 async function compute(els) {
   clearErrors(els.root);
