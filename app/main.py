@@ -4,8 +4,9 @@ executor and, in the leading process (app.jobs.leader), recovers the jobs a prev
 unfinished and watches for stalled ones. app_from_environment() is the same for each of several
 server processes (`windcomp serve --api-processes N`).
 
-The console (frontend/) is served at /, and plotly.js from the installed plotly package at
-/vendor/plotly.min.js (no CDN: the range network may have no internet)."""
+The console (frontend/) is served at /, plotly.js from the installed plotly package at
+/vendor/plotly.min.js and the API documentation at /docs with Swagger UI from the installed
+swagger-ui-bundle package (no CDN: the range network may have no internet)."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 
 from fastapi import FastAPI
+from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import Engine
@@ -33,6 +35,12 @@ from app.jobs.leader import LeaderLock, lock_file_for
 from app.jobs.runner import JobRunner
 
 log = logging.getLogger("windcomp")
+
+
+def swagger_ui_path() -> Path:
+    import swagger_ui_bundle
+
+    return Path(swagger_ui_bundle.swagger_ui_path)
 
 
 def plotly_js_path() -> Path:
@@ -104,7 +112,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         finally:
             stop_state(state)
 
-    app = FastAPI(title="windcomp", version="0.1.0", lifespan=lifespan,
+    app = FastAPI(title="windcomp", version="0.1.0", lifespan=lifespan, docs_url=None, redoc_url=None,
                   description="Wind compensation for launching unguided rockets: vehicles, soundings, "
                               "compensation tables, jobs and the launch log. Send "
                               "`Authorization: Bearer <token>`; roles viewer < operator < engineer < admin.")
@@ -113,6 +121,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.include_router(router)
 
     plotly_js = plotly_js_path()
+    swagger = swagger_ui_path()
+    app.mount("/vendor/swagger-ui", StaticFiles(directory=swagger), name="swagger-ui")
+
+    @app.get("/docs", include_in_schema=False)
+    def docs() -> HTMLResponse:
+        """The OpenAPI documentation, with Swagger UI served from the installed package."""
+        return get_swagger_ui_html(openapi_url=app.openapi_url or "/openapi.json", title="windcomp API",
+                                   swagger_js_url="/vendor/swagger-ui/swagger-ui-bundle.js",
+                                   swagger_css_url="/vendor/swagger-ui/swagger-ui.css",
+                                   swagger_favicon_url="/vendor/swagger-ui/favicon-32x32.png")
 
     @app.api_route("/vendor/plotly.min.js", methods=["GET", "HEAD"], include_in_schema=False)
     def plotly_bundle() -> FileResponse:

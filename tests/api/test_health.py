@@ -68,3 +68,13 @@ def test_admin_token_from_the_environment_is_installed_and_nothing_printed(make_
     assert "wc_" not in capsys.readouterr().err
     r = api.client.get("/api/me", headers={"Authorization": "Bearer given-by-env"})
     assert r.json()["role"] == "admin"
+
+
+def test_the_api_documentation_needs_no_internet(api: Any) -> None:
+    page = api.get("/docs", role=None)
+    assert page.status_code == 200
+    assert "/vendor/swagger-ui/swagger-ui-bundle.js" in page.text and "cdn" not in page.text.lower()
+    for asset in ("swagger-ui-bundle.js", "swagger-ui.css"):
+        r = api.get(f"/vendor/swagger-ui/{asset}", role=None)
+        assert r.status_code == 200 and len(r.content) > 10_000
+    assert api.get("/openapi.json", role=None).json()["info"]["title"] == "windcomp"
