@@ -7,13 +7,14 @@ export const session = { name: "", role: "", signedIn: false };
 
 // The service orders its roles viewer < operator < engineer < admin, each allowed what those below
 // may do: viewer reads; operator uploads soundings and computes settings; engineer manages
-// vehicles and builds tables; admin manages tokens.
+// vehicles, builds tables and runs sensitivity analyses; admin manages tokens.
 const RANK = { viewer: 0, operator: 1, engineer: 2, admin: 3 };
 const NEEDS = {
   compute: "operator",
   upload_sounding: "operator",
   upload_vehicle: "engineer",
   build_table: "engineer",
+  run_sensitivity: "engineer",
   check_setting: "operator",
   manage_tokens: "admin",
   cancel_job: "engineer",

@@ -113,3 +113,16 @@ def test_a_running_build_can_be_cancelled(console) -> None:
     assert "cancelled" in page.inner_text("#build-status")
     assert page.get_attribute("#build-progress", "data-status") == "cancelled"
     console.shot("analysis-build-cancelled")
+
+
+def test_a_sensitivity_analysis_on_its_own(console) -> None:
+    page = console.page
+    console.sign_in("engineer")
+    console.open("analysis", "analysis")
+    page.select_option("#sens-vehicle", "testrocket")
+    page.click("#sens-run")
+    page.wait_for_selector("#chart-sens-run[data-drawn='true']", timeout=120_000)
+    assert page.inner_text("#sens-progress .pct") == "100 %"
+    summary = page.inner_text("#sens-summary")
+    assert "t_e" in summary and "h_e" in summary and "20 layers" in summary
+    console.shot("analysis-sensitivity")

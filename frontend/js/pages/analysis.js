@@ -21,6 +21,7 @@ export async function render(main) {
     can("build_table") ? buildPanel(vehicles, (id) => loadTables(tablesPanel, detail, id))
       : h("p", { class: "muted" }, `Building tables needs the role engineer (you are ${session.role}).`),
     tablesPanel, detail,
+    can("run_sensitivity") ? sensitivityPanel(vehicles) : null,
     can("check_setting") ? checkPanel(vehicles) : null);
   await loadTables(tablesPanel, detail);
   return () => { following?.stop(); following = null; };
@@ -113,6 +114,50 @@ function buildPanel(vehicles, onBuilt) {
   return form;
 }
 
+// -- a sensitivity analysis on its own (a job: POST /api/jobs {kind: "sensitivity"}) -------------
+function sensitivityPanel(vehicles) {
+  const vehicle = h("select", { id: "sens-vehicle" }, vehicles.map((v) => h("option", { value: v.name }, `${v.name} (v${v.version})`)));
+  const te = h("input", { type: "text", id: "sens-te", size: 6, placeholder: "vehicle's rule" });
+  const run = h("button", { type: "submit", class: "primary", id: "sens-run" }, "Run sensitivity analysis");
+  const bar = progressBar("sens-progress");
+  bar.element.hidden = true;
+  const out = h("div", { id: "sens-result" });
+  const form = h("form", { class: "panel", id: "sens-form", novalidate: true },
+    h("h2", {}, "Sensitivity analysis of a vehicle"),
+    h("p", { class: "muted" }, "The gust runs alone: S(h), h_e, t_e and the layers, without building a table."),
+    h("div", { class: "row" }, field("Vehicle", vehicle, { name: "vehicle" }),
+      field("t_e", te, { name: "t_e_s", unit: "s", hint: "blank: the vehicle's rule" }), run),
+    h("div", { class: "form-errors", hidden: true }), bar.element, out);
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    clearErrors(form);
+    fill(out);
+    bar.element.hidden = false;
+    bar.set(0, "submitting…");
+    const body = { kind: "sensitivity", vehicle: vehicle.value };
+    if (te.value.trim()) body.t_e_s = typed(te.value);
+    run.disabled = true;
+    try {
+      const accepted = await api("POST", "/api/jobs", { json: body });
+      following = followJob(accepted.job_id, (job) => bar.set(job.progress, `${job.status}: ${job.message || ""}`, job.status));
+      const { result } = await following.promise;
+      const chart = h("div", { id: "chart-sens-run", class: "chart tall" });
+      const sens = result.sensitivity;
+      fill(out, h("p", { id: "sens-summary" }, `${vehicle.value}: t_e ${num(sens.t_e_s, 2)} s, h_e ${num(sens.h_e_m, 0)} m ` +
+        `(${num(heightIn(sens.h_e_m, "ft"), 0)} ft), nominal γp* ${num(result.nominal.gamma_p_te_deg, 2)} deg at t_e, ` +
+        `${sens.layers.weight.length} layers.`), h("div", { class: "cols chart-and-table" }, chart, layersTable(sens.layers)),
+      (sens.notes ?? []).length ? h("ul", { class: "warnings" }, sens.notes.map((n) => h("li", {}, n))) : null);
+      drawSensitivity(chart, sens);
+    } catch (err) {
+      if (err instanceof ApiError && err.problems.some((p) => p.field)) showErrors(form, err);
+      fill(out, h("p", { class: "flag bad" }, `No analysis: ${err.message}`));
+    } finally {
+      run.disabled = false;
+    }
+  });
+  return form;
+}
+
 // -- stored tables -------------------------------------------------------------------------------
 async function loadTables(panel, detail, selectId) {
   const tables = listOf(await get("/api/tables"), "tables");
@@ -160,7 +205,7 @@ async function showTable(detail, id) {
         (data.notes ?? []).length ? [h("dt", {}, "Notes"), h("dd", {}, h("ul", {}, data.notes.map((n) => h("li", {}, n))))] : null),
       h("h3", {}, "Compensation table (Figure 12)"), els.fig12),
     sens ? h("section", { class: "panel" }, h("h2", {}, "Wind sensitivity (Figure 13)"),
-      h("div", { class: "cols" }, els.sens, layersTable(data.layers ?? sens.layers)),
+      h("div", { class: "cols chart-and-table" }, els.sens, layersTable(data.layers ?? sens.layers)),
       h("p", { id: "sensitivity-summary" }, `t_e ${num(sens.t_e_s, 2)} s, h_e ${num(sens.h_e_m, 0)} m (${num(heightIn(sens.h_e_m, "ft"), 0)} ft), ` +
         `threshold ${num(100 * sens.threshold, 2)} %, gust ${num(sens.gust_speed_m_s, 2)} m/s, ${sens.layers?.weight?.length ?? 0} layers.`))
       : null,
