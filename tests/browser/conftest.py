@@ -5,7 +5,8 @@ temporary SQLite database, a process pool of one worker, an admin token given by
 vehicle catalogue holding only the test vehicle (loaded as a bundled vehicle on the first start).
 Screenshots go to $WINDCOMP_TEST_ARTIFACTS (default test-artifacts/screenshots).
 
-Without /usr/bin/chromium the tests skip, unless WINDCOMP_REQUIRE_BROWSER=1 (CI), where they fail.
+Without /usr/bin/chromium (or $WINDCOMP_CHROMIUM) the tests skip, unless WINDCOMP_REQUIRE_BROWSER=1
+(CI), where they fail.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ import httpx
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM = Path(os.environ.get("WINDCOMP_CHROMIUM", "/usr/bin/chromium"))  # Debian's package
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--no-first-run"]
 REQUIRE_BROWSER = os.environ.get("WINDCOMP_REQUIRE_BROWSER") == "1"

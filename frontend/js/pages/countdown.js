@@ -29,6 +29,8 @@ export async function render(main) {
   els.direct = h("input", { type: "checkbox", id: "direct", checked: true });
   els.compute = h("button", { type: "submit", class: "primary big", id: "compute" }, "Compute setting");
   els.gridBox = h("div", { class: "grid-wrap", id: "grid-box" });
+  els.gridHint = h("p", { class: "hint", id: "grid-hint" }, "Tab and Enter move between cells; a block copied from a " +
+    "spreadsheet (speed and direction columns, with or without layer numbers) pastes from the selected cell.");
   els.soundingBox = h("div", { id: "sounding-box", hidden: true });
   els.formErrors = h("div", { class: "form-errors", hidden: true, id: "compute-errors" });
   els.answer = h("section", { class: "panel", id: "answer", "aria-live": "polite" });
@@ -40,7 +42,7 @@ export async function render(main) {
   const offered = can("compute");
   els.form = h("form", { class: "panel", id: "wind-form", novalidate: true },
     h("div", { class: "row" }, h("h2", { style: "flex:1" }, "Measured wind"), els.source),
-    els.gridBox, els.soundingBox, els.formErrors,
+    els.gridBox, els.gridHint, els.soundingBox, els.formErrors,
     offered
       ? h("div", { class: "row", style: "margin-top:0.75rem" }, els.compute,
         h("label", {}, els.direct, " also solve directly against the measured wind (slower)"))
@@ -95,6 +97,7 @@ export async function render(main) {
     state.source = source;
     els.source.querySelectorAll("button").forEach((b) => b.setAttribute("aria-pressed", String(b.dataset.source === source)));
     els.gridBox.hidden = source !== "layers";
+    els.gridHint.hidden = source !== "layers";
     els.soundingBox.hidden = source !== "sounding";
     clearErrors(els.form);
     markOutdated(els, "the wind source was changed after this computation");
