@@ -238,6 +238,14 @@ def test_stale_table_and_wind_outside_the_table_are_flagged(console, table_build
     assert "STALE TABLE" in flags and "OUTSIDE THE TABLE" in flags
     assert "STALE" in page.inner_text("#launch-card")
     console.shot("countdown-stale-outside")
+    # a tail wind far above the table: extrapolated below the launcher's 60 deg, flagged
+    for k in range(20):
+        page.fill(f"[data-field='layers.{k}.speed']", "150")
+        page.fill(f"[data-field='layers.{k}.from_deg']", "180")
+    page.click("#compute")
+    page.wait_for_selector("#flags:has-text('LAUNCHER LIMITS')")
+    assert float(page.inner_text("#elevation .v")) < 60
+    assert "OUTSIDE THE TABLE" in page.inner_text("#flags")
 
 
 def test_a_truncated_sounding_is_refused_at_the_file_field(console, reference_dir: Path,
