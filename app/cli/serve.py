@@ -38,8 +38,26 @@ def serve(host: Annotated[str, typer.Option(help="address to listen on")] = "127
         return
     # Several processes: migrate and bootstrap once here (the first token is printed once), then
     # start the API processes, each building its app from the environment.
+    _check_port_free(host, port)
     prepare_database(settings).dispose()
     _run_processes(host, port, processes, settings.workers)
+
+
+def _check_port_free(host: str, port: int) -> None:
+    """SO_REUSEPORT would let the API processes share the port with another server already on it
+    (silently splitting the traffic between two services): make sure nobody listens there."""
+    import socket
+
+    probe = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        probe.bind((host, port))
+    except OSError as exc:
+        typer.echo(f"error: {host}:{port} is in use ({exc.strerror}): stop the server there or choose "
+                   "another --port", err=True)
+        raise typer.Exit(2) from None
+    finally:
+        probe.close()
 
 
 def _run_processes(host: str, port: int, processes: int, workers: int) -> None:

@@ -47,3 +47,17 @@ def test_bad_role_and_duplicate_name(tmp_path: Path, monkeypatch: pytest.MonkeyP
     assert runner.invoke(cli, ["token", "create", "--name", "x", "--role", "viewer"]).exit_code == 0
     dup = runner.invoke(cli, ["token", "create", "--name", "x", "--role", "viewer"])
     assert dup.exit_code == 2 and "exists already" in dup.output
+
+
+def test_several_processes_refuse_a_port_another_server_listens_on(tmp_path: Path,
+                                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    import socket
+
+    monkeypatch.setenv("WINDCOMP_DATA_DIR", str(tmp_path / "data"))
+    with socket.socket() as other:
+        other.bind(("127.0.0.1", 0))
+        other.listen()
+        port = other.getsockname()[1]
+        result = runner.invoke(cli, ["serve", "--port", str(port), "--api-processes", "2"])
+    assert result.exit_code == 2 and "is in use" in result.output
+    assert not (tmp_path / "data").exists()  # refused before touching the database
