@@ -23,24 +23,28 @@ class WindcompError(Exception):
 class InputError(WindcompError, ValueError):
     """Input that a user can correct: the message names the field, the value and what is allowed."""
 
-    def __init__(self, field: str, value: Any, allowed: str, *, problems: list[str] | None = None):
+    def __init__(self, field: str, value: Any, allowed: str, *, problems: list[str] | None = None,
+                 records: list[tuple[str, Any, str]] | None = None):
         self.field = field
         self.value = value
         self.allowed = allowed
-        self.problems = problems or [f"{field} = {_short(value)}: {allowed}"]
+        self.records = records or [(field, value, allowed)]
+        self.problems = problems or [f"{f} = {_short(v)}: {a}" for f, v, a in self.records]
         super().__init__("; ".join(self.problems))
 
     @classmethod
     def many(cls, problems: list[tuple[str, Any, str]]) -> InputError:
         """One error that reports several problems at once (field, value, allowed) each."""
         field, value, allowed = problems[0]
-        texts = [f"{f} = {_short(v)}: {a}" for f, v, a in problems]
-        return cls(field, value, allowed, problems=texts)
+        return cls(field, value, allowed, records=list(problems))
 
     def details(self) -> list[dict[str, Any]]:
-        """The problems as records for an API error body."""
-        return [{"field": self.field, "value": _short(self.value), "allowed": self.allowed,
-                 "message": text} for text in self.problems]
+        """The problems as records for an API error body, each naming its own field."""
+        if len(self.records) != len(self.problems):  # a subclass wrote its own messages
+            return [{"field": self.field, "value": _short(self.value), "allowed": self.allowed,
+                     "message": text} for text in self.problems]
+        return [{"field": f, "value": _short(v), "allowed": a, "message": text}
+                for (f, v, a), text in zip(self.records, self.problems, strict=True)]
 
 
 class VehicleError(InputError):

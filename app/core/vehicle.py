@@ -262,6 +262,13 @@ def _check_series(problems: list[tuple[str, Any, str]], path: str, values: list[
             problems.append((where, v, "a value of 0 or less (a positive value is negative damping)"))
 
 
+def _check_scalar(problems: list[tuple[str, Any, str]], path: str, value: float, rule: str) -> None:
+    """_check_series for one number: the problem names the field without an index."""
+    found: list[tuple[str, Any, str]] = []
+    _check_series(found, path, [value], rule)
+    problems += [(path, v, allowed) for _, v, allowed in found]
+
+
 def _check_increasing(problems: list[tuple[str, Any, str]], path: str, values: list[float],
                       first: float | None = None, last: float | None = None) -> None:
     if len(values) < 2:
@@ -282,7 +289,7 @@ def check_physical(v: Vehicle) -> list[tuple[str, Any, str]]:
     """Every physical or structural problem of a vehicle as (field, value, allowed)."""
     p: list[tuple[str, Any, str]] = []
     for name in ("reference_area", "reference_length", "body_length", "body_diameter"):
-        _check_series(p, name, [getattr(v, name)], "positive")
+        _check_scalar(p, name, getattr(v, name), "positive")
     if not v.stages:
         p.append(("stages", [], "at least one stage"))
     previous_ignition = -np.inf
@@ -329,8 +336,8 @@ def check_physical(v: Vehicle) -> list[tuple[str, Any, str]]:
     if a.pitch_damping_etadot is not None:
         _check_series(p, "aerodynamics.pitch_damping_etadot", a.pitch_damping_etadot, "finite", nm)
     la = v.launcher
-    _check_series(p, "launcher.rail_length", [la.rail_length], "nonnegative")
-    _check_series(p, "launcher.cg_height", [la.cg_height], "positive")
+    _check_scalar(p, "launcher.rail_length", la.rail_length, "nonnegative")
+    _check_scalar(p, "launcher.cg_height", la.cg_height, "positive")
     lo, hi = la.elevation_limits_deg
     if not 0.0 <= lo < hi <= 90.0:
         p.append(("launcher.elevation_limits_deg", [lo, hi], "0 <= min < max <= 90 degrees"))
@@ -344,7 +351,7 @@ def check_physical(v: Vehicle) -> list[tuple[str, Any, str]]:
                   "a fraction between 0 and 0.5"))
     if not 2 <= wa.layers <= 200:
         p.append(("wind_analysis.layers", wa.layers, "an integer from 2 to 200"))
-    _check_series(p, "wind_analysis.gust_speed", [wa.gust_speed], "positive")
+    _check_scalar(p, "wind_analysis.gust_speed", wa.gust_speed, "positive")
     dp = wa.design_profile
     if len(dp.altitude) != len(dp.factor) or not dp.altitude:
         p.append(("wind_analysis.design_profile.factor", dp.factor, "one factor per altitude"))

@@ -67,8 +67,9 @@ def test_every_problem_is_listed_at_once(test_vehicle: Vehicle) -> None:
     data["launcher"]["cg_height"] = -3.0
     with pytest.raises(VehicleError) as info:
         parse_vehicle(data)
-    fields = " ".join(info.value.problems)
-    assert "stages[0].mass[0]" in fields and "launcher.cg_height" in fields
+    fields = [d["field"] for d in info.value.details()]
+    assert "stages[0].mass[0]" in fields and "launcher.cg_height" in fields  # no [0] on a scalar
+    assert any(text.startswith("launcher.cg_height = -3.0") for text in info.value.problems)
 
 
 def test_unknown_field_and_bad_yaml_are_named() -> None:
