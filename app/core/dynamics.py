@@ -97,7 +97,9 @@ def _bilinear(aero: np.ndarray, c: int, i: int, j: int, wm: float, we: float) ->
     return lo + wm * (hi - lo)
 
 
-@jit
+# inlined into the integrator's stages: a call would pass sixteen arrays and count their references
+# at every one of the six evaluations of a step (measured: a fifth of a single trajectory's time)
+@jit(inline="always")
 def derivative(t: float, y: np.ndarray, on_rail: bool, it: int, tt: np.ndarray,
                mach_grid: np.ndarray, eta_grid: np.ndarray, aero: np.ndarray,
                damping: np.ndarray, params: np.ndarray, atm_grid: np.ndarray,
