@@ -15,6 +15,7 @@ ft/s, mph, km/h) and a direction column (deg, the direction the wind blows from)
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 
@@ -133,16 +134,26 @@ def write_generic_csv(sounding: Sounding) -> str:
 
     Values are written with full float precision so that reading the text back gives the same levels.
     """
+    rows = zip(sounding.altitude_m, sounding.pressure_pa, sounding.temperature_k, sounding.from_deg,
+               sounding.speed_m_s, strict=True)
+    return generic_csv_text(rows, station=sounding.station, time=sounding.time,
+                            launcher_elevation_m=sounding.launcher_elevation_m, source=sounding.source)
+
+
+#: the columns generic_csv_text writes, in order
+GENERIC_COLUMNS = ("altitude_m", "pressure_pa", "temperature_k", "from_deg", "speed_m_s")
+
+
+def generic_csv_text(rows: Iterable[Sequence[float | None]], **meta: object) -> str:
+    """Levels as generic CSV: rows of GENERIC_COLUMNS (None or NaN: missing), '# key: value' metadata.
+
+    Heights are above the launcher (AGL), SI units, the direction the wind blows from.
+    """
     out = ["# windcomp generic sounding CSV: heights above the launcher; "
            "wind direction is where it blows from"]
-    for key, value in (("station", sounding.station), ("time", sounding.time),
-                       ("launcher_elevation_m", sounding.launcher_elevation_m), ("source", sounding.source)):
-        if value is not None and value != "":
-            out.append(f"# {key}: {value}")
+    out += [f"# {key}: {value}" for key, value in meta.items() if value is not None and value != ""]
     out.append("altitude_m_agl,pressure_pa,temperature_k,from_deg,speed_m_s")
-    for i in range(len(sounding)):
-        row = (sounding.altitude_m[i], sounding.pressure_pa[i], sounding.temperature_k[i],
-               sounding.from_deg[i], sounding.speed_m_s[i])
-        out.append(",".join(repr(float(v)) if np.isfinite(v) else "" for v in row))
+    for row in rows:
+        out.append(",".join(repr(float(v)) if v is not None and np.isfinite(v) else "" for v in row))
     return "\n".join(out) + "\n"
 

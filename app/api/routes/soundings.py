@@ -14,6 +14,7 @@ from app.db.models import SoundingRecord
 from app.db.repositories import soundings
 from app.errors import SoundingError
 from app.soundings import Sounding, read_sounding
+from app.soundings.generic import GENERIC_COLUMNS, generic_csv_text
 
 router = APIRouter(prefix="/api/soundings", tags=["soundings"])
 
@@ -37,7 +38,6 @@ _UPLOAD_BODY = {
     }
 }
 
-_CSV_COLUMNS = ("altitude_m", "pressure_pa", "temperature_k", "from_deg", "speed_m_s")
 
 
 def parse_options(row: SoundingRecord) -> dict[str, Any]:
@@ -56,13 +56,8 @@ def read_stored(row: SoundingRecord) -> Sounding:
 
 def _levels_as_csv(body: SoundingCreate) -> str:
     # JSON levels go through the generic CSV reader so that they get the same checks as a file.
-    lines = [f"# {key}: {value}" for key, value in (("station", body.station), ("time", body.time))
-             if value]
-    lines.append("altitude_m_agl,pressure_pa,temperature_k,from_deg,speed_m_s")
-    for level in body.levels:
-        values = [getattr(level, key) for key in _CSV_COLUMNS]
-        lines.append(",".join("" if v is None else repr(float(v)) for v in values))
-    return "\n".join(lines) + "\n"
+    rows = ([getattr(level, key) for key in GENERIC_COLUMNS] for level in body.levels)
+    return generic_csv_text(rows, station=body.station, time=body.time)
 
 
 def _form_float(value: Any, field: str) -> float | None:
