@@ -39,7 +39,6 @@ _UPLOAD_BODY = {
 }
 
 
-
 def parse_options(row: SoundingRecord) -> dict[str, Any]:
     """How a stored sounding was read, so that it can be read again from its original bytes."""
     return dict(row.profile.get("read_options") or {})
