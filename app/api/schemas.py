@@ -257,4 +257,4 @@ class CheckCreate(BaseModel):
 
 class CheckAccepted(JobAccepted):
     result: dict[str, Any] | None = Field(None, description="the job's result once it has finished: "
-                                          "check, older_method and nominal")
+                                          "check, older_method, nominal and trajectory")

@@ -6,7 +6,8 @@ job's progress and cancel callbacks, store or return the result. Each task is a 
     sensitivity  the gust runs, S(h), h_e, t_e and the layers of a vehicle version
     direct       the direct solve against one wind profile
     checks       fly launcher settings through winds and report the errors at t_e (and the
-                 older method's); check: one of them, for the console
+                 older method's); check: one of them, for the console, with the flown setting's
+                 trajectory when params name trajectory_step_s
 """
 
 from __future__ import annotations
@@ -107,9 +108,12 @@ def checks_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
                               firing_azimuth_deg=params.get("firing_azimuth_deg"))
     context.progress(0.3, f"flying {len(winds)} checks")
     result = check_setting(vehicle, np.asarray(params["elevation_deg"], float),
-                           np.asarray(params["azimuth_deg"], float), winds, nominal)
+                           np.asarray(params["azimuth_deg"], float), winds, nominal,
+                           history_step_s=params.get("trajectory_step_s"))
     out: dict[str, Any] = {"nominal": nominal.to_dict(),
                            "checks": [result.record(i) for i in range(len(winds))]}
+    if result.time_s is not None:
+        out["trajectories"] = [result.trajectory(i) for i in range(len(winds))]
     if params.get("older_method", True):
         context.progress(0.6, "the older method")
         older = check_older_method(vehicle, winds, nominal)
@@ -118,10 +122,12 @@ def checks_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
 
 
 def check_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
-    """One check (the console's form): as checks_task, with single records."""
+    """One check (the console's form): as checks_task, with single records, and the flown
+    setting's trajectory {time_s, altitude_m, north_m, east_m} (None without trajectory_step_s)."""
     many = checks_task(context, params)
     return {"nominal": many["nominal"], "check": many["checks"][0],
-            "older_method": many["older_method"][0] if "older_method" in many else None}
+            "older_method": many["older_method"][0] if "older_method" in many else None,
+            "trajectory": many["trajectories"][0] if "trajectories" in many else None}
 
 
 TASKS: dict[str, TaskFn] = {"table": table_task, "sensitivity": sensitivity_task, "direct": direct_task,

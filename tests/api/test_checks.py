@@ -58,3 +58,28 @@ def test_bad_requests(vehicle_api: Any) -> None:
     assert r.status_code == 404
     r = vehicle_api.post("/api/checks", role="operator", json=base | {"sounding_id": 55})
     assert r.status_code == 404
+
+
+def test_the_check_returns_the_trajectory_of_the_flown_setting(
+        vehicle_api: Any, test_vehicle_body: dict[str, Any]) -> None:
+    nominal = test_vehicle_body["nominal"]
+    azimuth = nominal.get("azimuth_deg", 0.0)
+    r = vehicle_api.post("/api/checks", role="operator",
+                         json={"vehicle": "testrocket", "elevation_deg": nominal["elevation_deg"],
+                               "azimuth_deg": azimuth, "wind_speed": 10, "wind_from_deg": azimuth + 90})
+    assert r.status_code == 200, r.text
+    result = r.json()["result"]
+    t = result["trajectory"]
+    assert set(t) == {"time_s", "altitude_m", "north_m", "east_m"}
+    n = len(t["time_s"])
+    assert n > 50 and all(len(t[k]) == n for k in t)
+    assert t["time_s"][0] == 0.0 and abs(t["time_s"][-1] - result["nominal"]["t_e_s"]) < 1e-9
+    assert all(b > a for a, b in zip(t["altitude_m"], t["altitude_m"][1:], strict=False))
+    assert t["north_m"][-1] > 100.0  # fired toward azimuth 0 (north)
+    calm = vehicle_api.post("/api/checks", role="operator",
+                            json={"vehicle": "testrocket", "elevation_deg": nominal["elevation_deg"],
+                                  "azimuth_deg": azimuth, "wind_speed": 0, "wind_from_deg": 0})
+    calm_track = calm.json()["result"]["trajectory"]
+    # calm air keeps the flight in its vertical plane; the cross wind takes it out of it
+    assert max(abs(e) for e in calm_track["east_m"]) < 1e-6
+    assert abs(t["east_m"][-1]) > 1.0

@@ -95,6 +95,12 @@ def test_check_a_setting_through_a_design_wind(console) -> None:
     assert float(shown[2]) == pytest.approx(check["delta_gamma_p_deg"], abs=0.0006)
     assert float(shown[3]) == pytest.approx(check["delta_azimuth_deg"], abs=0.0006)
     assert page.locator("#check-table tbody tr").count() == 2  # the older method beside it
+    # the checked flight's trajectory, as the service returned it, drawn
+    page.wait_for_selector("#chart-trajectory[data-drawn='true']")
+    page.wait_for_selector("#chart-ground-track[data-drawn='true']")
+    trajectory = answer.json()["result"]["trajectory"]
+    drawn = page.evaluate("() => document.querySelector('#chart-trajectory').data[0].y.length")
+    assert drawn == len(trajectory["time_s"])
     console.shot("analysis-check")
 
 

@@ -1,5 +1,7 @@
 """POST /api/checks: fly a launcher setting through a wind and report the errors at t_e (a job of
-kind 'check'; the answer comes at once when the job ends within the wait, else poll the job)."""
+kind 'check'; the answer comes at once when the job ends within the wait, else poll the job).
+The result carries the flown setting's trajectory, sampled every TRAJECTORY_STEP_S from launch to
+t_e by the same simulation that gives the errors."""
 
 from __future__ import annotations
 
@@ -17,12 +19,16 @@ from app.jobs.tasks import profile_to_dict
 
 router = APIRouter(prefix="/api/checks", tags=["checks"])
 
+#: sampling step of the returned trajectory (s): about 200 points to a t_e of 20 s
+TRAJECTORY_STEP_S = 0.1
+
 
 @router.post("", response_model=CheckAccepted, status_code=status.HTTP_200_OK,
              responses={202: {"model": CheckAccepted, "description": "still running: poll the job"}})
 def create_check(body: CheckCreate, response: Response, principal: OperatorDep, state: StateDep,
                  session: SessionDep) -> CheckAccepted:
-    """Errors delta_gamma_p_deg and delta_azimuth_deg at t_e for the setting, and for the older method."""
+    """Errors delta_gamma_p_deg and delta_azimuth_deg at t_e for the setting, and for the older
+    method; `trajectory` {time_s, altitude_m, north_m, east_m} (from the launcher) of the setting."""
     version = (vehicles.get_version(session, body.vehicle, body.version) if body.version is not None
                else vehicles.get_latest(session, body.vehicle))
     design = body.wind_speed is not None or body.wind_from_deg is not None
@@ -42,7 +48,7 @@ def create_check(body: CheckCreate, response: Response, principal: OperatorDep, 
         wind = {"design_speed_m_s": speed_to_m_s(body.wind_speed, body.units), "from_deg": body.wind_from_deg}
     params = {"vehicle_version_id": version.id, "elevation_deg": [body.elevation_deg],
               "azimuth_deg": [body.azimuth_deg], "winds": [wind], "older_method": body.older_method,
-              "firing_azimuth_deg": body.firing_azimuth_deg}
+              "firing_azimuth_deg": body.firing_azimuth_deg, "trajectory_step_s": TRAJECTORY_STEP_S}
     job, reused = state.runner.request("check", params, principal.name)
     state.runner.wait(job.id, state.settings.direct_wait_s)
     with state.sessions() as fresh:
