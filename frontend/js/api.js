@@ -56,7 +56,8 @@ function problemsFrom(body) {
 
 /**
  * Call the service. options: json (body as JSON), form (FormData), raw + type (a text body of
- * that content type), query (object of params), token (override). Resolves to the decoded JSON (or text), rejects with ApiError.
+ * that content type), query (object of params), token (override), onResponse (called with the
+ * fetch Response of a success, to read its headers). Resolves to the decoded JSON (or text), rejects with ApiError.
  */
 export async function api(method, path, options = {}) {
   const headers = { Accept: "application/json" };
@@ -97,6 +98,7 @@ export async function api(method, path, options = {}) {
     }[response.status] ?? `The service answered ${response.status} ${response.statusText}.`;
     throw new ApiError(response.status, data, fallback);
   }
+  options.onResponse?.(response);
   return data;
 }
 

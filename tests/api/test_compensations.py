@@ -127,3 +127,27 @@ def test_bad_input_is_422_naming_the_field_and_not_logged(table_api: tuple[Any, 
     r = api.post("/api/compensations", role="operator", json={"table_id": table_id, "sounding_id": 999})
     assert r.status_code == 404 and "sounding" in r.json()["detail"]
     assert api.get("/api/compensations").json() == []
+
+
+def test_the_launch_log_is_searched_by_the_service(table_api: tuple[Any, int]) -> None:
+    api, table_id = table_api
+    table = _table(api, table_id)
+    calm = api.post("/api/compensations", role="operator",
+                    json={"table_id": table_id, "layers": _layers(table, 3.0, 90.0)}).json()
+    strong = api.post("/api/compensations", role="engineer", json={
+        "table_id": table_id, "layers": _layers(table, 80.0, 200.0), "note": "Gusty"}).json()
+    assert "wind_above_table" in strong["outputs"]["flags"]
+
+    def found(q: str, **params: Any) -> tuple[list[int], str]:
+        r = api.get("/api/compensations", role="viewer", params={"q": q, **params})
+        assert r.status_code == 200, r.text
+        return [e["id"] for e in r.json()], r.headers["X-Total-Count"]
+
+    assert found("") == ([strong["id"], calm["id"]], "2")
+    assert found("engineer-user above") == ([strong["id"]], "1")
+    assert found("OPERATOR-USER testrocket") == ([calm["id"]], "1")
+    assert found(f"table #{table_id} gusty") == ([strong["id"]], "1")
+    assert found("layer winds", limit=1, offset=1) == ([calm["id"]], "2")
+    assert found("nobody") == ([], "0")
+    r = api.get("/api/compensations", role="viewer", params={"q": "x" * 201})
+    assert r.status_code == 422 and r.json()["detail"][0]["field"] == "q"

@@ -23,9 +23,15 @@ def test_launch_log_lists_and_searches(console, paper_table_id: int) -> None:
     assert page.locator(f"#log-table tr[data-id='{first}']").count() == 1
     assert "wind above table" in page.inner_text(f"#log-table tr[data-id='{strong}']")
     console.shot("launch-log")
+    # the service searches: the page shows what GET /api/compensations?q= returns
     page.fill("#log-search", "engineer-1 above")
-    page.wait_for_function(f"!document.querySelector(\"#log-table tr[data-id='{first}']\")")
-    assert page.locator(f"#log-table tr[data-id='{strong}']").count() == 1
+    page.wait_for_selector("main[data-query='engineer-1 above']")
+    with service.client("viewer") as client:
+        expected = client.get("/api/compensations", params={"q": "engineer-1 above", "limit": 500})
+    shown = [int(x) for x in page.eval_on_selector_all(
+        "#log-table tbody tr[data-id]", "rows => rows.map((r) => r.dataset.id)")]
+    assert shown == [e["id"] for e in expected.json()] and strong in shown and first not in shown
+    assert f"{expected.headers['X-Total-Count']} entr" in page.inner_text("#log-count")
     assert "matching" in page.inner_text("#log-count")
     page.click(f"#log-table tr[data-id='{strong}']")
     detail = page.inner_text(f"#log-table tr[data-detail-of='{strong}']")

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Annotated, Any
 
 import numpy as np
-from fastapi import APIRouter, Query, status
+from fastapi import APIRouter, Query, Response, status
 from fastapi.concurrency import run_in_threadpool
 from sqlalchemy.orm import Session
 
@@ -183,13 +183,19 @@ def _compensate(body: CompensationCreate, principal: Principal, state: AppState,
 
 
 @router.get("", response_model=list[CompensationPublic])
-def launch_log(_viewer: ViewerDep, session: SessionDep,
+def launch_log(_viewer: ViewerDep, session: SessionDep, response: Response,
                table_id: Annotated[int | None, Query(ge=1, le=MAX_ID,
                                                      description="only this table's entries")] = None,
+               q: Annotated[str | None, Query(max_length=200, description=(
+                   "search: only entries holding every word (case-insensitive) in their operator, "
+                   "vehicle name and version (v2), 'table #N', 'sounding #N' or 'layer winds', "
+                   "flags or note"))] = None,
                limit: Annotated[int, Query(ge=1, le=500)] = 50,
                offset: OffsetQuery = 0) -> list[CompensationPublic]:
-    """The launch log, newest first: who, when, inputs and outputs."""
-    rows = compensations.list_log(session, limit=limit, offset=offset, table_id=table_id)
+    """The launch log, newest first: who, when, inputs and outputs. The header X-Total-Count
+    gives the number of matching entries (all pages)."""
+    rows = compensations.list_log(session, limit=limit, offset=offset, table_id=table_id, q=q)
+    response.headers["X-Total-Count"] = str(compensations.count_log(session, table_id=table_id, q=q))
     return [_public(r) for r in rows]
 
 

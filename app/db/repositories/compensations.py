@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from sqlalchemy import insert, select
+from sqlalchemy import ColumnElement, String, cast, func, insert, literal, select
 from sqlalchemy.orm import Session
+from sqlalchemy.sql import Select
 
 from app.db.models import CompensationRecord, utcnow
 from app.db.repositories import NotFoundError
@@ -33,10 +34,55 @@ def get(session: Session, compensation_id: int) -> CompensationRecord:
     return row
 
 
-def list_log(session: Session, *, limit: int = 50, offset: int = 0,
-             table_id: int | None = None) -> list[CompensationRecord]:
-    """Newest first."""
-    stmt = select(CompensationRecord).order_by(CompensationRecord.id.desc()).limit(limit).offset(offset)
+def _searchable_text() -> ColumnElement[str]:
+    """An entry's text as the launch log shows it, lower case, underscores as spaces: operator,
+    vehicle name and version ("v2"), "table #N", "sounding #N" or "layer winds", the flags and
+    the note. JSON paths and || work alike on SQLite and PostgreSQL."""
+    c = CompensationRecord
+    outputs = c.outputs
+
+    def text(value: Any) -> ColumnElement[str]:
+        return func.coalesce(value, literal(""))
+
+    parts = [text(c.created_by),
+             text(outputs[("vehicle", "name")].as_string()),
+             literal("v") + text(cast(outputs[("vehicle", "version")].as_integer(), String)),
+             literal("table #") + text(cast(c.table_id, String)),
+             func.coalesce(literal("sounding #") + cast(c.sounding_id, String), literal("layer winds")),
+             text(cast(outputs["flags"], String)),
+             text(c.inputs["note"].as_string())]
+    joined = parts[0]
+    for part in parts[1:]:
+        joined = joined + literal(" ") + part
+    return func.replace(func.lower(joined), "_", " ")
+
+
+def search_words(q: str | None) -> list[str]:
+    """The words of a search, lower case, underscores as spaces (as in _searchable_text)."""
+    return [w.replace("_", " ") for w in (q or "").lower().split()]
+
+
+def _filtered(stmt: Select[Any], table_id: int | None, q: str | None) -> Select[Any]:
     if table_id is not None:
         stmt = stmt.where(CompensationRecord.table_id == table_id)
-    return list(session.scalars(stmt))
+    words = search_words(q)
+    if words:
+        haystack = _searchable_text()
+        for word in words:  # every word must appear; LIKE's wildcards in a word are literal
+            escaped = word.replace("\\", "\\\\").replace("%", "\\%")
+            stmt = stmt.where(haystack.like(f"%{escaped}%", escape="\\"))
+    return stmt
+
+
+def list_log(session: Session, *, limit: int = 50, offset: int = 0, table_id: int | None = None,
+             q: str | None = None) -> list[CompensationRecord]:
+    """Newest first; with q, only the entries whose shown text (see _searchable_text) holds every
+    word of q, case-insensitively."""
+    stmt = select(CompensationRecord).order_by(CompensationRecord.id.desc()).limit(limit).offset(offset)
+    return list(session.scalars(_filtered(stmt, table_id, q)))
+
+
+def count_log(session: Session, *, table_id: int | None = None, q: str | None = None) -> int:
+    """How many entries list_log would give without limit and offset."""
+    stmt = _filtered(select(func.count()).select_from(CompensationRecord), table_id, q)
+    return int(session.execute(stmt).scalar_one())

@@ -1,8 +1,10 @@
 // The launch log: every computation of a weighted wind and a setting, newest first, searchable.
 
-import { get } from "../api.js";
+import { api } from "../api.js";
 import { field, fill, h, num, put, when } from "../dom.js";
 import { SPEED_UNITS, listOf, speedIn } from "../units.js";
+
+const PAGE = 500; // the newest matching entries shown
 
 export async function render(main) {
   const search = h("input", { type: "search", id: "log-search", size: 40,
@@ -14,27 +16,48 @@ export async function render(main) {
   const table = h("table", { class: "data", id: "log-table" }, head, body);
   put(main, h("h1", {}, "Launch log"),
     h("section", { class: "panel" },
-      h("form", { class: "row", id: "log-form", onsubmit: (e) => { e.preventDefault(); show(); } },
-        field("Search", search, { name: "q", hint: "every word must appear in the entry" }),
+      h("form", { class: "row", id: "log-form", onsubmit: (e) => { e.preventDefault(); load(); } },
+        field("Search", search, { name: "q", hint: "every word must appear in the operator, vehicle, table, sounding, flags or note" }),
         field("Speeds in", unit, { name: "units" }), count),
       h("div", { style: "overflow-x:auto; margin-top:0.75rem" }, table)));
 
-  // The service lists the newest entries; the search narrows what it returned, word by word,
-  // over the text of each entry as shown.
-  const entries = listOf(await get("/api/compensations", { limit: 500 }), "compensations");
+  // The service searches (GET /api/compensations?q=...: every word in the entry's operator,
+  // vehicle, table, sounding, flags or note) and lists the newest matches; typing asks again after
+  // a pause, and an answer that a newer search has overtaken is dropped.
+  let entries = [];
+  let total = 0;
+  let shownQuery = "";
+  let asked = 0;
+  async function load() {
+    const mine = ++asked;
+    const q = search.value.trim();
+    let header = null;
+    try {
+      const answer = listOf(await api("GET", "/api/compensations", { query: { limit: PAGE, q },
+        onResponse: (response) => { header = response.headers.get("X-Total-Count"); } }), "compensations");
+      if (mine !== asked) return;
+      entries = answer;
+      total = header === null ? answer.length : Number(header);
+      shownQuery = q;
+      show();
+    } catch (err) {
+      if (mine !== asked) return;
+      count.textContent = `Search failed: ${err.message}`;
+    }
+  }
   function show() {
-    const words = search.value.trim().toLowerCase().split(/\s+/).filter(Boolean);
     fill(head, h("tr", {}, ["#", "Time (UTC)", "Operator", "Vehicle", "Table", "Wind source", `Weighted wind (${unit.value})`,
       "Elevation (deg)", "Azimuth (deg true)", "Direct − table (deg el / az)", "Flags"].map((t) => h("th", {}, t))));
-    const rows = entries.map((entry) => row(entry, unit.value))
-      .filter((tr) => words.every((w) => tr.textContent.toLowerCase().includes(w)));
-    fill(body, rows);
-    count.textContent = `${rows.length} of ${entries.length} entr${entries.length === 1 ? "y" : "ies"}` +
-      (words.length ? ` matching “${search.value.trim()}”` : "");
+    fill(body, entries.map((entry) => row(entry, unit.value)));
+    count.textContent = `${entries.length < total ? `newest ${entries.length} of ` : ""}${total} entr${total === 1 ? "y" : "ies"}` +
+      (shownQuery ? ` matching “${shownQuery}”` : "");
+    main.dataset.query = shownQuery;
   }
-  search.addEventListener("input", show);
+  let pause = null;
+  search.addEventListener("input", () => { clearTimeout(pause); pause = setTimeout(load, 250); });
   unit.addEventListener("change", show);
-  show();
+  await load();
+  return () => clearTimeout(pause);
 }
 
 function row(entry, unit) {
