@@ -29,6 +29,7 @@ Public API (stable: the jobs, the API and the CLI call these):
   CompensationTable.lookup(speed_m_s, from_deg, firing_azimuth_deg=None) -> Setting
       (.launcher_elevation_deg, .launcher_azimuth_deg, .flags); .lookup_many(...) vectorised;
       .to_json() / CompensationTable.from_json(text); .unsolved_points()
+  paper_figures(runs, nominal) -> dict: the note's curves (its Figures 5-11) through the runs
   compare_tables(a, b, *, direction_step_deg=1) -> TableComparison
   direct_solve(vehicle, wind_profile, nominal, *, start_elevation_deg=None,
       start_azimuth_deg=None, atmosphere=None, tol_deg=0.01, max_iterations=15, progress=None,
@@ -45,6 +46,7 @@ from app.method.compare import TableComparison, compare_tables
 from app.method.direct import DirectSolution, direct_solve
 from app.method.exact_table import build_exact_table
 from app.method.nominal import Nominal, nominal_flight
+from app.method.paper_figures import paper_figures
 from app.method.paper_table import PaperCurves, Runs, build_paper_table, read_runs_csv, simulate_runs
 from app.method.progress import CancelFn, CancelledError, ProgressFn
 from app.method.sensitivity import Layers, Sensitivity, fixed_altitude_layers, sensitivity_analysis
@@ -90,6 +92,7 @@ __all__ = [
     "fixed_altitude_layers",
     "layer_profile",
     "nominal_flight",
+    "paper_figures",
     "read_runs_csv",
     "sensitivity_analysis",
     "simulate_runs",

@@ -30,6 +30,7 @@ MINIMUM_ROLE: dict[tuple[str, str], str | None] = {
     ("POST", "/api/tables"): "engineer",
     ("GET", "/api/tables"): "viewer",
     ("GET", "/api/tables/{table_id}"): "viewer",
+    ("GET", "/api/tables/{table_id}/figures"): "viewer",
     ("GET", "/api/jobs"): "viewer",
     ("POST", "/api/jobs"): "engineer",
     ("GET", "/api/jobs/{job_id}"): "viewer",

@@ -66,3 +66,35 @@ def test_a_runs_csv_that_is_not_a_table_fails_the_job_with_the_reason(
     job = api.get(f"/api/jobs/{r.json()['job_id']}").json()
     assert job["status"] == "failed" and job["error"]["problems"][0]["field"]
     assert "root:" not in str(job)  # a line-less text is read as CSV text, never as a server path
+
+
+def test_figures_of_a_paper_table_are_the_methods_curves(table_api: tuple[Any, int]) -> None:
+    from app.method import Nominal, Runs, paper_figures
+
+    api, table_id = table_api
+    r = api.get(f"/api/tables/{table_id}/figures", role="viewer")
+    assert r.status_code == 200, r.text
+    figures = r.json()
+    data = api.get(f"/api/tables/{table_id}").json()["data"]
+    # the route is thin: the same arrays as the method's function on the stored runs
+    assert figures == paper_figures(Runs.from_records(data["runs"]), Nominal.from_dict(data["nominal"]))
+    assert set(figures) >= {"head_wind", "pitch_over", "compensating_elevation", "elevation_map", "psi"}
+    assert [c["speed_m_s"] for c in figures["psi"]] == data["speeds_m_s"]
+    assert api.get("/api/tables/12345/figures").status_code == 404
+
+
+def test_an_exact_table_has_no_figures_409(table_api: tuple[Any, int]) -> None:
+    from app.db.engine import session_scope
+    from app.db.repositories import tables
+
+    api, table_id = table_api
+    paper = api.get(f"/api/tables/{table_id}").json()
+    with session_scope(api.state.sessions) as session:
+        _row, version, _ = tables.get(session, table_id)
+        exact = tables.add(session, vehicle_version_id=version.id, mode="exact", params={},
+                           request_key="an exact table", data=paper["data"] | {"mode": "exact",
+                                                                              "runs": []},
+                           job_id=None, created_by="engineer-user")
+        exact_id = exact.id
+    r = api.get(f"/api/tables/{exact_id}/figures", role="viewer")
+    assert r.status_code == 409 and "exact-mode" in r.json()["detail"]

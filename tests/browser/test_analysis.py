@@ -68,8 +68,16 @@ def test_the_note_mode_runs_are_plotted(console, paper_table_id: int) -> None:
     page.wait_for_selector(f"#table-summary h2:has-text('Table #{paper_table_id}')")
     for chart in ("runs-head", "runs-elevation", "runs-psi-pitch", "runs-psi-yaw", "sensitivity"):
         page.wait_for_selector(f"#chart-{chart}[data-drawn='true']", timeout=60_000)
-    # the note's curves where the service evaluates them, else the page says that it does not
-    page.wait_for_selector("#chart-pitch-over[data-drawn='true'], #curves-note:has-text('figures')")
+    # the note's curves, as GET /api/tables/{id}/figures returns them, drawn through the runs
+    for chart in ("pitch-over", "compensating-elevation", "elevation-map", "psi-elevation", "psi-gamma-y"):
+        page.wait_for_selector(f"#chart-{chart}[data-drawn='true']")
+    assert page.inner_text("#curves-note") == ""
+    with console.service.client("viewer") as client:
+        figures = client.get(f"/api/tables/{paper_table_id}/figures").json()
+    drawn = page.evaluate("() => document.querySelector('#chart-runs-head').data.map((t) => t.y)")
+    assert drawn[-1] == pytest.approx(figures["head_wind"]["gamma_p_te_deg"])
+    curves = page.evaluate("() => document.querySelector('#chart-pitch-over').data.length")
+    assert curves == len(figures["pitch_over"]["curves"])
     console.shot("analysis-paper-table")
 
 

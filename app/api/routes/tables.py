@@ -9,9 +9,10 @@ from fastapi import APIRouter, Query, Response, status
 from app.api.deps import EngineerDep, SessionDep, StateDep, ViewerDep
 from app.api.schemas import IdPath, JobAccepted, OffsetQuery, TableCreate, TablePublic, TableSummary
 from app.db.models import TableRecord, VehicleVersion
-from app.db.repositories import tables, vehicles
+from app.db.repositories import ConflictError, tables, vehicles
 from app.errors import InputError
 from app.jobs.runner import request_key
+from app.method import Nominal, Runs, paper_figures
 
 router = APIRouter(prefix="/api/tables", tags=["tables"])
 
@@ -77,3 +78,17 @@ def get_table(table_id: IdPath, _viewer: ViewerDep, session: SessionDep) -> Tabl
     row, version, newest = tables.get(session, table_id)
     return TablePublic(**_summary(row, version, newest), data=row.data)
 
+
+
+@router.get("/{table_id}/figures")
+def get_table_figures(table_id: IdPath, _viewer: ViewerDep, session: SessionDep) -> dict[str, Any]:
+    """The note's intermediate curves (Figures 5 to 11) through the runs stored with a paper-mode
+    table (app.method.paper_figures): head_wind, pitch_over, compensating_elevation, elevation_map
+    and psi (per design speed). 409 for an exact-mode table, which has no such curves."""
+    row, _version, _newest = tables.get(session, table_id)
+    runs = (row.data or {}).get("runs") or []
+    if row.mode != "paper" or not runs:
+        raise ConflictError(f"table {table_id} is an {row.mode}-mode table: the note's curves "
+                            "(Figures 5 to 11) exist only for paper-mode tables, built from the runs "
+                            "stored with them")
+    return paper_figures(Runs.from_records(runs), Nominal.from_dict(row.data["nominal"]))

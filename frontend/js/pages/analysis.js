@@ -331,7 +331,9 @@ function drawRuns(els, runs, nominal, curves) {
   const later = [els.pitchOver, els.compElevation, els.elevationMap, els.psiElevation, els.psiYaw];
   if (!curves) { later.forEach((el) => { el.hidden = true; }); return; }
   if (curves.pitch_over) {
-    lineChart(els.pitchOver, curves.pitch_over.curves.map((c) => ({ label: `${num(FT_S(c.signed_speed_m_s), 0)} ft/s head`,
+    // signed speeds: + head wind, - tail wind, 0 calm
+    const windLabel = (x) => (x === 0 ? "calm" : `${num(FT_S(Math.abs(x)), 0)} ft/s ${x > 0 ? "head" : "tail"}`);
+    lineChart(els.pitchOver, curves.pitch_over.curves.map((c) => ({ label: windLabel(c.signed_speed_m_s),
       x: curves.pitch_over.elevation_deg, y: c.pitch_over_deg })),
     { title: "Pitch-over ε − γp(t_e) against launcher elevation", x: "launcher elevation (deg)", y: "pitch-over (deg)" });
   }
