@@ -87,6 +87,6 @@ function showCheck(result, traj, answer) {
     lineChart(traj.ground, [{ label: "ground track", x: km(t.east_m), y: km(t.north_m) }],
       { title: "Ground track", x: "east of the launcher (km)", y: "north of the launcher (km)" });
   } else {
-    placeholder(traj.side, "The service returns no trajectory with a check (yet): the errors at t_e above are the check.");
+    placeholder(traj.side, "The service returned no trajectory with this check: the errors at t_e above are the check.");
   }
 }
