@@ -59,24 +59,36 @@ class TableRow:
     iterations: np.ndarray | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"relative_direction_deg": self.relative_direction_deg.tolist(),
-                               "elevation_deg": self.elevation_deg.tolist(),
-                               "azimuth_offset_deg": self.azimuth_offset_deg.tolist(),
+        # a point whose flight failed carries NaN, which JSON cannot: it is written as null
+        out: dict[str, Any] = {"relative_direction_deg": _json_floats(self.relative_direction_deg),
+                               "elevation_deg": _json_floats(self.elevation_deg),
+                               "azimuth_offset_deg": _json_floats(self.azimuth_offset_deg),
                                "status": [STATUS_NAMES[int(s)] for s in self.status]}
-        for key in ("residual_gamma_p_deg", "residual_azimuth_deg", "iterations"):
+        for key in ("residual_gamma_p_deg", "residual_azimuth_deg"):
             value = getattr(self, key)
             if value is not None:
-                out[key] = value.tolist()
+                out[key] = _json_floats(value)
+        if self.iterations is not None:
+            out["iterations"] = self.iterations.tolist()
         return out
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TableRow:
-        opt = {k: np.asarray(data[k]) for k in ("residual_gamma_p_deg", "residual_azimuth_deg",
-                                                "iterations") if k in data}
-        return cls(np.asarray(data["relative_direction_deg"], float),
-                   np.asarray(data["elevation_deg"], float),
-                   np.asarray(data["azimuth_offset_deg"], float),
+        opt: dict[str, Any] = {k: _floats(data[k]) for k in ("residual_gamma_p_deg",
+                                                             "residual_azimuth_deg") if k in data}
+        if "iterations" in data:
+            opt["iterations"] = np.asarray(data["iterations"])
+        return cls(_floats(data["relative_direction_deg"]), _floats(data["elevation_deg"]),
+                   _floats(data["azimuth_offset_deg"]),
                    np.array([_STATUS_CODES[s] for s in data["status"]], int), **opt)
+
+
+def _json_floats(values: np.ndarray) -> list[float | None]:
+    return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
+
+
+def _floats(values: list[float | None]) -> np.ndarray:
+    return np.array([np.nan if v is None else v for v in values], dtype=float)
 
 
 @dataclass(frozen=True)

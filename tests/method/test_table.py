@@ -73,3 +73,21 @@ def test_bad_tables_and_winds_are_refused(exact_table) -> None:
         CompensationTable.from_json('{"format": "other"}')
     with pytest.raises(InputError, match="wind speed"):
         exact_table.lookup(-1.0, 0.0)
+
+
+def test_a_table_with_a_failed_point_is_saved_and_read_back(exact_table) -> None:
+    from dataclasses import replace
+
+    from app.method.table import STATUS_FAILED, TableRow
+
+    data = exact_table.to_dict()
+    row = TableRow.from_dict(data["rows"][0])
+    residual = row.residual_gamma_p_deg.copy()
+    residual[3] = np.nan  # the flight at that point hit the ground: its state is NaN
+    status = row.status.copy()
+    status[3] = STATUS_FAILED
+    data["rows"][0] = replace(row, residual_gamma_p_deg=residual, status=status).to_dict()
+    text = CompensationTable.from_dict(data).to_json()  # allow_nan=False: no NaN reaches JSON
+    back = CompensationTable.from_json(text).rows[0]
+    assert np.isnan(back.residual_gamma_p_deg[3]) and back.status[3] == STATUS_FAILED
+    assert np.array_equal(back.residual_gamma_p_deg[:3], residual[:3])
