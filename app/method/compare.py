@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from app.core.angles import wrap_deg
+from app.errors import InputError
 from app.method.table import CompensationTable
 
 
@@ -52,6 +53,8 @@ def compare_tables(a: CompensationTable, b: CompensationTable, *,
         notes.append("the tables have different nominal flights: their settings differ by that too")
     if a.vehicle and b.vehicle and a.vehicle.get("content_hash") != b.vehicle.get("content_hash"):
         notes.append("the tables were built for different vehicles")
+    if not 0.0 < direction_step_deg <= 180.0:
+        raise InputError("direction_step_deg", direction_step_deg, "a step above 0 and at most 180 deg")
     speeds = a.speeds_m_s[a.speeds_m_s <= b.speeds_m_s[-1] * (1 + 1e-9)]
     if speeds.size == 0:
         speeds = np.array([min(a.speeds_m_s[0], b.speeds_m_s[-1])])

@@ -74,7 +74,11 @@ def parse_runs(text: str, source: str = "runs") -> RunSet:
         cols["run"].append(column("run", row, i, float(i)))
         cols["el"].append(column("launch_elevation_deg", row, i))
         cols["az"].append(column("launch_azimuth_deg", row, i))
-        cols["psi"].append(column("psi_w_deg", row, i))
+        psi = column("psi_w_deg", row, i)
+        if np.isfinite(psi) and not -180.0 < psi <= 180.0:
+            raise InputError(f"{source} row {i} psi_w_deg", psi,
+                             "an angle in (-180, 180]: launcher azimuth - wind FROM direction")
+        cols["psi"].append(psi)
         cols["v"].append(column(speed_cols[0], row, i) * speed_unit)
         cols["gp"].append(column("gamma_p_te_deg", row, i))
         cols["gy"].append(column("gamma_y_prime_te_deg", row, i))

@@ -183,8 +183,14 @@ def weigh_layers(layer_winds: LayerWinds, layers: Layers, shape: DesignShape,
     """
     speed = np.asarray(layer_winds.speed_m_s, float)
     direction = np.asarray(layer_winds.from_deg, float)
-    if np.any(speed < 0) or not np.all(np.isfinite(speed)) or not np.all(np.isfinite(direction)):
-        raise WindError("layer wind speed", speed.tolist(), "finite speeds of 0 or more")
+    bad = np.flatnonzero(~np.isfinite(speed) | (speed < 0))
+    if bad.size:
+        raise WindError(f"layer {bad[0] + 1} wind speed", float(speed[bad[0]]),
+                        "a finite speed of 0 or more")
+    bad = np.flatnonzero(~np.isfinite(direction))
+    if bad.size:
+        raise WindError(f"layer {bad[0] + 1} wind direction", float(direction[bad[0]]),
+                        "a direction in degrees from north, 0..360")
     if layer_winds.layer is not None:
         numbers = np.asarray(layer_winds.layer, int)
         if sorted(numbers.tolist()) != list(range(1, len(layers) + 1)):

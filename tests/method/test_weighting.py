@@ -121,3 +121,17 @@ def test_band_means_agree_with_fine_sampling_across_edges_and_ends() -> None:
         h = np.linspace(b, t, 20_001)
         n, e = profile.components_at(0.5 * (h[:-1] + h[1:]))
         assert np.allclose(m, [n.mean(), e.mean()], atol=2e-3), (b, t)
+
+
+def test_a_bad_layer_wind_names_the_layer_and_the_quantity(test_analysis) -> None:
+    from app.errors import WindError
+
+    layers, shape = test_analysis.sensitivity.layers, test_analysis.shape
+    directions = [270.0] * N
+    directions[4] = float("nan")
+    with pytest.raises(WindError, match="layer 5 wind direction"):
+        weigh_layers(_numbered([5.0] * N, directions), layers, shape)
+    speeds = [5.0] * N
+    speeds[2] = -1.0
+    with pytest.raises(WindError, match="layer 3 wind speed"):
+        weigh_layers(_numbered(speeds, [270.0] * N), layers, shape)
