@@ -29,14 +29,41 @@ def bundled_names() -> list[str]:
     return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
 
 
+class _PlainDataLoader(yaml.SafeLoader):
+    """Safe YAML that yields only JSON's kinds of data: dates and binary stay strings, and aliases
+    are refused (an alias bomb would expand without bound when the data is copied)."""
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(None, None, "aliases (*name) are not allowed in a "
+                                              "vehicle file", event.start_mark)
+        return super().compose_node(parent, index)
+
+
+_PlainDataLoader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:timestamp"]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_PlainDataLoader.add_constructor("tag:yaml.org,2002:timestamp",
+                                 yaml.SafeLoader.construct_yaml_str)
+_PlainDataLoader.add_constructor("tag:yaml.org,2002:binary", yaml.SafeLoader.construct_yaml_str)
+
+
 def read_vehicle_text(text: str, source: str = "vehicle") -> Vehicle:
     """Parse YAML or JSON text into a validated vehicle."""
     try:
-        data: Any = yaml.safe_load(text)
+        data: Any = yaml.load(text, Loader=_PlainDataLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise VehicleError(source, f"unreadable YAML{where}", "a YAML or JSON vehicle file") from None
+        problem = getattr(exc, "problem", None)
+        raise VehicleError(source, f"unreadable YAML{where}" + (f": {problem}" if problem else ""),
+                           "a YAML or JSON vehicle file") from None
+    try:
+        json.dumps(data)
+    except (TypeError, ValueError):
+        raise VehicleError(source, "values that are not plain data (a set, a tag)",
+                           "numbers, strings, lists and mappings only") from None
     return parse_vehicle(data)
 
 

@@ -105,8 +105,8 @@ class JobCreate(BaseModel):
                                                      "the layers of a vehicle")
     vehicle: str
     version: int | None = Field(None, ge=1, le=MAX_ID, description="default: the newest")
-    t_e_s: float | None = Field(None, gt=0, description="end of wind sensitivity (default: the "
-                                                        "vehicle's rule)")
+    t_e_s: float | None = Field(None, gt=0, le=600, description="end of wind sensitivity, at most "
+                                "600 s (default: the vehicle's rule)")
 
 
 class JobAccepted(BaseModel):
@@ -166,8 +166,8 @@ class TableCreate(BaseModel):
     direction_step_deg: float = Field(5.0, gt=0, le=5, description="wind direction grid step")
     refine_tol_deg: float = Field(0.1, gt=0, le=1, description="refine the direction grid until "
                                                                 "interpolation errs less than this")
-    t_e_s: float | None = Field(None, gt=0, description="end of wind sensitivity (default: the "
-                                                        "vehicle's rule)")
+    t_e_s: float | None = Field(None, gt=0, le=600, description="end of wind sensitivity, at most "
+                                "600 s (default: the vehicle's rule)")
     speeds_m_s: list[float] | None = Field(None, min_length=1, max_length=20,
                                            description="exact mode: design surface speeds (default: "
                                                        "the vehicle's design profile speeds)")

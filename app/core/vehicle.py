@@ -237,7 +237,8 @@ def parse_vehicle(data: dict[str, Any]) -> Vehicle:
     try:
         vehicle = Vehicle.model_validate(si)
     except ValidationError as exc:
-        problems = [(_loc(e["loc"]), e.get("input"), e["msg"]) for e in exc.errors()]
+        problems = [(_loc(e["loc"]), "missing" if e["type"] == "missing" else e.get("input"),
+                     e["msg"]) for e in exc.errors()]
         raise VehicleError.many(problems) from None
     problems = check_physical(vehicle)
     if problems:

@@ -50,7 +50,13 @@ class JobRunner:
             if active is not None:
                 return active, True
             job = jobs.create(session, kind, params, key, created_by)
-        self.submit(job.id, job.attempt)
+        try:
+            self.submit(job.id, job.attempt)
+        except Exception as exc:
+            # never leave a queued row that no worker will run: identical requests would reuse it
+            with session_scope(self.sessions) as session:
+                jobs.fail(session, job.id, f"the worker pool did not take the job: {exc}")
+            raise
         with session_scope(self.sessions) as session:
             return jobs.get(session, job.id), False
 

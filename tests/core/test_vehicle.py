@@ -93,3 +93,13 @@ def test_burnout_time_is_the_end_of_thrust(test_vehicle: Vehicle) -> None:
     stage = test_vehicle.stages[0]
     assert test_vehicle.burnout_time_s(0) == pytest.approx(stage.time_s[-1])
     assert stage.thrust[-1] == 0 and stage.thrust[-2] > 0
+
+
+@pytest.mark.parametrize(("text", "needle"), [
+    ("name: 2020-01-01\n", "reference_area = 'missing'"),  # a date stays a string, no crash
+    ("a: &x [1, 2]\nb: *x\n", "aliases"),
+    ("a: !!set {x, y}\n", "plain data"),
+])
+def test_yaml_that_is_not_plain_data_is_refused_with_a_message(text: str, needle: str) -> None:
+    with pytest.raises(VehicleError, match=needle):
+        read_vehicle_text(text)

@@ -83,3 +83,21 @@ def test_the_watchdog_fails_a_job_whose_worker_went_silent(job_db: JobDatabase) 
     assert runner.fail_stalled() == [job_id]
     row = job_db.job(job_id)
     assert row.status == "failed" and "stopped reporting" in row.message
+
+
+def test_a_pool_that_refuses_the_job_leaves_no_queued_row_behind(job_db: JobDatabase) -> None:
+    class Refusing(InlineExecutor):
+        def submit(self, *args: object, **kwargs: object) -> object:
+            raise RuntimeError("scheduler unreachable")
+
+    runner = JobRunner(Refusing(), job_db.sessions, job_db.url)
+    params = paper_params(job_db.vehicle_version_id)
+    with pytest.raises(RuntimeError, match="unreachable"):
+        runner.request("table", params, "engineer")
+    with session_scope(job_db.sessions) as session:
+        assert jobs.find_active(session, request_key("table", params)) is None
+    # the same request later gets a job of its own instead of the dead one
+    healthy = JobRunner(InlineExecutor(), job_db.sessions, job_db.url)
+    job, reused = healthy.request("table", params, "engineer")
+    assert not reused
+    assert job_db.job(job.id).status in FINISHED
