@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from app.core.angles import gamma_y_from_prime_deg
 from app.core.atmosphere import AtmosphereTable
 from app.core.flight import simulate
 from app.core.units import SPEED_UNITS
@@ -228,8 +229,7 @@ class PaperCurves:
         """Step 8 for rel = Lambda - theta_w in [0, 180]: (elevation, azimuth offset) deg, notes."""
         gp_curve, gy_curve = self.psi_curves(speed_m_s)
         psi = np.linspace(0.0, 180.0, 18001)
-        cos_star = np.cos(np.radians(self.gp_star))
-        gy = np.degrees(np.arcsin(np.clip(np.sin(np.radians(gy_curve(psi))) / cos_star, -1, 1)))
+        gy = gamma_y_from_prime_deg(gy_curve(psi), self.gp_star)  # step 7, eq. Y
         total = psi + gy  # psi_w + gamma_y(psi_w) must equal Lambda - theta_w
         notes = []
         if np.any(np.diff(total) <= 0):
