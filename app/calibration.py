@@ -20,13 +20,13 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
-from app.core import angles
 from app.core.flight import simulate
 from app.core.units import FT
 from app.core.vehicle import Vehicle, parse_vehicle
 from app.core.wind import WindProfile
 from app.errors import InputError
 from app.method.runs import RunSet
+from app.method.sensitivity import gust_response_deg, gust_winds
 
 Data = dict[str, Any]
 
@@ -215,8 +215,7 @@ def evaluate(vehicle: Vehicle, runs: RunSet, share: SensitivityShare | None = No
     extra = [WindProfile.calm()]  # the nominal flight, always: its altitude and gamma_p at t_e
     if share is not None:
         gust = vehicle.wind_analysis.gust_speed
-        extra += [WindProfile.step_gust(h, gust, az0 - 90.0)
-                  for h in (vehicle.launcher.cg_height, share.altitude_m)]
+        extra += gust_winds(np.array([vehicle.launcher.cg_height, share.altitude_m]), gust, az0)
     winds = winds + extra
     azimuth = np.concatenate([azimuth, [az0] * len(extra)])
     elevation = np.concatenate([runs.elevation_deg, [el0] * len(extra)])
@@ -235,8 +234,7 @@ def evaluate(vehicle: Vehicle, runs: RunSet, share: SensitivityShare | None = No
     evaluation.nominal_altitude_m = float(result.altitude_m[n, k_e])
     if share is not None:
         gamma_p_nominal = result.gamma_p_deg[n, k_e]
-        response = -angles.gamma_y_prime_from_ground_deg(result.gamma_y_deg[n + 1:n + 3, k_e],
-                                                         gamma_p_nominal)
+        response = gust_response_deg(result.gamma_y_deg[n + 1:n + 3, k_e], gamma_p_nominal)
         evaluation.share_below = float(1.0 - response[1] / response[0])
     return evaluation
 

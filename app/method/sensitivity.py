@@ -148,6 +148,20 @@ def fixed_altitude_layers(sensitivity: Sensitivity, boundaries_m: np.ndarray) ->
     return Layers(b[:-1].copy(), b[1:].copy(), s_b[:-1] - s_b[1:], "fixed")
 
 
+def gust_winds(heights_m: np.ndarray, gust_speed_m_s: float,
+               firing_azimuth_deg: float) -> list[WindProfile]:
+    """The gust runs' winds (METHOD 4.1): a sharp-edged cross wind from the left (psi_w = +90)
+    from each height up."""
+    return [WindProfile.step_gust(float(h), gust_speed_m_s, firing_azimuth_deg - 90.0)
+            for h in np.atleast_1d(heights_m)]
+
+
+def gust_response_deg(gamma_y_deg: np.ndarray, gamma_p_nominal_deg: float) -> np.ndarray:
+    """R of the gust runs: the ground-track deviation at t_e turned into -gamma_y' with eq. Y at
+    the nominal gamma_p* (a wind from the left turns the rocket left, so R > 0)."""
+    return -angles.gamma_y_prime_from_ground_deg(gamma_y_deg, gamma_p_nominal_deg)
+
+
 def sensitivity_analysis(vehicle: Vehicle, *, t_e_s: float | None = None,
                          n_altitudes: int = 48, threshold: float | None = None,
                          n_layers: int | None = None, gust_speed_m_s: float | None = None,
@@ -188,7 +202,7 @@ def sensitivity_analysis(vehicle: Vehicle, *, t_e_s: float | None = None,
     # Gusts from the centre of gravity's height on the launcher to just beyond the reference
     # altitude: above it a gust cannot act before t_ref, so S is exactly 0 there.
     gust_alt = np.geomspace(low_m, top_m * 1.02, n_altitudes)
-    winds = [WindProfile.step_gust(h, gust, az - 90.0) for h in gust_alt]
+    winds = gust_winds(gust_alt, gust, az)
     report(0.05, f"{n_altitudes} gust runs")
     runs = simulate(vehicle, el, az, winds, times_s=[t_ref], atmosphere=atmosphere)
     report(0.95, "sensitivity curve")
@@ -196,9 +210,7 @@ def sensitivity_analysis(vehicle: Vehicle, *, t_e_s: float | None = None,
              for i, h in enumerate(gust_alt) if not runs.ok[i]]
     if notes:
         raise ComputationError("gust runs failed: " + " | ".join(notes[:3]))
-    gamma_p_ref = float(calm.gamma_p_deg[0, -1])
-    gamma_y_prime = angles.gamma_y_prime_from_ground_deg(runs.gamma_y_deg[:, -1], gamma_p_ref)
-    response = -gamma_y_prime
+    response = gust_response_deg(runs.gamma_y_deg[:, -1], float(calm.gamma_p_deg[0, -1]))
     if not response.max() > 0:
         raise ComputationError("the gust runs show no response to a cross wind from the left")
     s = response / response.max()
@@ -219,5 +231,5 @@ def sensitivity_analysis(vehicle: Vehicle, *, t_e_s: float | None = None,
     nominal = Nominal(el, az, t_e, gamma_p_te, alt_te)
     layers = equal_weight_layers(gust_alt, envelope, n_layers, h_e)
     report(1.0, "sensitivity done")
-    return Sensitivity(gust_alt, gamma_y_prime, s, envelope, h_e, t_e, t_ref, threshold, gust,
+    return Sensitivity(gust_alt, -response, s, envelope, h_e, t_e, t_ref, threshold, gust,
                        nominal, layers, notes)
