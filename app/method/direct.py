@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from app.core.angles import wrap_deg
 from app.core.atmosphere import AtmosphereTable
 from app.core.vehicle import Vehicle
 from app.core.wind import WindProfile
@@ -24,7 +25,8 @@ from app.method.table import azimuth_within
 @dataclass(frozen=True)
 class DirectSolution:
     """The direct solve's setting (deg), convergence, Newton iterations, residuals at t_e (deg),
-    the largest residual before each step, trajectories flown, flags (readable warnings)."""
+    the largest residual before each step, trajectories flown, flags (readable warnings), and the
+    setting it started from (a table's answer, or the nominal)."""
 
     launcher_elevation_deg: float
     launcher_azimuth_deg: float
@@ -35,6 +37,17 @@ class DirectSolution:
     residual_history_deg: list[float]
     trajectories: int
     flags: list[str]
+    start_elevation_deg: float = float("nan")
+    start_azimuth_deg: float = float("nan")
+
+    @property
+    def difference_elevation_deg(self) -> float:
+        """This solution minus its start: the table's error for the day when started from it."""
+        return self.launcher_elevation_deg - self.start_elevation_deg
+
+    @property
+    def difference_azimuth_deg(self) -> float:
+        return float(wrap_deg(self.launcher_azimuth_deg - self.start_azimuth_deg))
 
     def to_dict(self) -> dict[str, Any]:
         return {"launcher_elevation_deg": self.launcher_elevation_deg,
@@ -42,7 +55,11 @@ class DirectSolution:
                 "iterations": self.iterations, "residual_gamma_p_deg": self.residual_gamma_p_deg,
                 "residual_azimuth_deg": self.residual_azimuth_deg,
                 "residual_history_deg": self.residual_history_deg,
-                "trajectories": self.trajectories, "flags": self.flags}
+                "trajectories": self.trajectories, "flags": self.flags,
+                "start_elevation_deg": self.start_elevation_deg,
+                "start_azimuth_deg": self.start_azimuth_deg,
+                "difference_elevation_deg": self.difference_elevation_deg,
+                "difference_azimuth_deg": self.difference_azimuth_deg}
 
 
 def direct_solve(vehicle: Vehicle, wind_profile: WindProfile, nominal: Nominal, *,
@@ -75,4 +92,4 @@ def direct_solve(vehicle: Vehicle, wind_profile: WindProfile, nominal: Nominal, 
         flags.append(f"azimuth_outside_limits: {az:.2f} deg, the launcher allows {alo:g}..{ahi:g}")
     return DirectSolution(el, az, bool(res.converged[0]), int(res.iterations[0]),
                           float(res.residual_gamma_p_deg[0]), float(res.residual_azimuth_deg[0]),
-                          res.history_deg, res.trajectories, flags)
+                          res.history_deg, res.trajectories, flags, float(el0), float(az0))

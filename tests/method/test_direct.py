@@ -54,6 +54,14 @@ def test_the_table_through_the_weighted_wind_is_near_the_direct_answer(
     compensation = abs(setting.azimuth_offset_deg)
     assert abs(sol.launcher_azimuth_deg - setting.launcher_azimuth_deg) < 0.5 * compensation
     assert abs(sol.launcher_elevation_deg - setting.launcher_elevation_deg) < 2.0
+    # the solution carries its start and the difference from it (the console shows it)
+    record = sol.to_dict()
+    assert record["start_azimuth_deg"] == setting.launcher_azimuth_deg
+    assert record["difference_elevation_deg"] == pytest.approx(
+        sol.launcher_elevation_deg - setting.launcher_elevation_deg)
+    assert -180 < record["difference_azimuth_deg"] <= 180
+    assert record["difference_azimuth_deg"] == pytest.approx(
+        (sol.launcher_azimuth_deg - setting.launcher_azimuth_deg + 180) % 360 - 180)
 
 
 def test_check_at_the_nominal_without_wind_is_zero(test_vehicle: Vehicle, test_analysis) -> None:

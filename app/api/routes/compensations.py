@@ -94,9 +94,8 @@ def _direct(state: AppState, principal: Principal, stored: StoredTable, profile:
         job = jobs.get(session, job.id)
     out: dict[str, Any] = {"job_id": job.id, "status": job.status, "solution": job.result}
     if job.status == "succeeded" and job.result:
-        out["difference_elevation_deg"] = job.result["launcher_elevation_deg"] - start[0]
-        out["difference_azimuth_deg"] = float(np.mod(job.result["launcher_azimuth_deg"] - start[1]
-                                                      + 180.0, 360.0) - 180.0)
+        out["difference_elevation_deg"] = job.result["difference_elevation_deg"]
+        out["difference_azimuth_deg"] = job.result["difference_azimuth_deg"]
     elif job.status in ("failed", "cancelled"):
         out["error"] = job.message
     return out

@@ -211,7 +211,12 @@ async function compute(els) {
       renderAnswer(els, "The direct solve is still running…");
       const job = await followJob(direct.job_id, (j) => renderAnswer(els,
         `Direct solve: ${Math.round((j.progress ?? 0) * 100)} % ${j.message ?? ""}`)).promise;
-      state.result.outputs.direct = { ...direct, status: job.status, solution: job.result, late: true };
+      state.result.outputs.direct = {
+        ...direct, status: job.status, solution: job.result, late: true,
+        // the service's difference (solution minus the table's answer), carried by the job result
+        difference_elevation_deg: job.result?.difference_elevation_deg,
+        difference_azimuth_deg: job.result?.difference_azimuth_deg,
+      };
       renderAnswer(els);
     }
   } catch (err) {
