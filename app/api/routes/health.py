@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from fastapi import APIRouter
-from sqlalchemy import text
 
 from app.api.deps import StateDep, ViewerDep
 from app.api.schemas import DatabaseHealth, HealthPublic, MePublic
+from app.db.migrate import current_revision
 
 router = APIRouter(prefix="/api", tags=["health"])
 
@@ -16,8 +16,7 @@ def health(state: StateDep) -> HealthPublic:
     """Is the service up: the database answers and the worker pool has workers."""
     kind = state.engine.dialect.name
     try:
-        with state.engine.connect() as conn:
-            revision = conn.execute(text("SELECT version_num FROM alembic_version")).scalar()
+        revision = current_revision(state.engine)
         database = DatabaseHealth(status="ok", kind=kind, revision=revision)
     except Exception as exc:  # reporting the failure is the point of this route
         database = DatabaseHealth(status="unreachable", kind=kind, detail=str(exc)[:300])

@@ -26,7 +26,7 @@ def create_token(body: TokenCreate, _admin: AdminDep, session: SessionDep) -> To
 @router.delete("/{token_id}", response_model=TokenPublic)
 def revoke_token(token_id: IdPath, admin: AdminDep, state: StateDep, session: SessionDep) -> TokenPublic:
     """Revoke a token; it stops working at once. An admin cannot revoke the token it is using."""
-    row = next((t for t in tokens.list_all(session) if t.id == token_id), None)
+    row = tokens.get(session, token_id)
     if row is not None and row.name == admin.name and row.revoked_at is None:
         raise ConflictError("this is the token of the current request; revoke it with another admin token")
     revoked = TokenPublic.model_validate(tokens.revoke(session, token_id))

@@ -56,6 +56,10 @@ def count_active(session: Session) -> int:
                               .where(ApiToken.revoked_at.is_(None))) or 0)
 
 
+def get(session: Session, token_id: int) -> ApiToken | None:
+    return session.get(ApiToken, token_id)
+
+
 def revoke(session: Session, token_id: int) -> ApiToken:
     row = session.get(ApiToken, token_id)
     if row is None:
