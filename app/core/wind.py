@@ -114,31 +114,15 @@ class WindProfile:
         return speed_direction(north, east)
 
     def components_at(self, altitude_m: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+        """(north, east) in m/s at the given heights, by the flight's own compiled lookup."""
         h = np.asarray(altitude_m, dtype=float)
-        idx = np.clip(np.searchsorted(self.altitude_m, h, side="right") - 1, 0,
-                      self.altitude_m.size - 1)
-        out_n = np.empty(h.shape)
-        out_e = np.empty(h.shape)
-        flat_h, flat_i = h.ravel(), idx.ravel()
-        for k, (hk, ik) in enumerate(zip(flat_h, flat_i, strict=True)):
-            out_n.flat[k], out_e.flat[k] = _interp_one(self.altitude_m, self.north_m_s,
-                                                       self.east_m_s, hk, ik)
-        return out_n, out_e
+        north, east = _winds_at(self.altitude_m, self.north_m_s, self.east_m_s,
+                                self.altitude_m.size, np.ascontiguousarray(h.ravel()))
+        return north.reshape(h.shape), east.reshape(h.shape)
 
     @property
     def top_m(self) -> float:
         return float(self.altitude_m[-1])
-
-
-def _interp_one(alt: np.ndarray, north: np.ndarray, east: np.ndarray, h: float,
-                i: int) -> tuple[float, float]:
-    if h <= alt[0]:
-        return float(north[0]), float(east[0])
-    if i >= alt.size - 1:
-        return float(north[-1]), float(east[-1])
-    w = (h - alt[i]) / (alt[i + 1] - alt[i])
-    return (float(north[i] + w * (north[i + 1] - north[i])),
-            float(east[i] + w * (east[i + 1] - east[i])))
 
 
 def design_shape_nodes(shape_altitude_m: np.ndarray, shape_factor: np.ndarray,
@@ -246,3 +230,14 @@ class LayerWinds:
 
     def __len__(self) -> int:
         return int(np.asarray(self.speed_m_s).size)
+
+
+@jit
+def _winds_at(alt: np.ndarray, north: np.ndarray, east: np.ndarray, n: int,
+              heights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """wind_at over many heights (plots, reports, layer means): one rule with the flight."""
+    out_n = np.empty(heights.shape[0])
+    out_e = np.empty(heights.shape[0])
+    for k in range(heights.shape[0]):
+        out_n[k], out_e[k], _ = wind_at(alt, north, east, n, heights[k])
+    return out_n, out_e

@@ -45,17 +45,17 @@ def test_step_gust_is_sharp_edged() -> None:
     assert speed == pytest.approx([0.0, 15.0, 15.0])
 
 
-def test_compiled_lookup_matches_the_python_one_and_flags_the_top() -> None:
-    profile = WindProfile.from_speed_direction([0.0, 300.0, 300.0, 900.0], [2.0, 8.0, 3.0, 12.0],
-                                               [10.0, 40.0, 60.0, 200.0])
+def test_lookup_interpolates_components_takes_the_upper_side_of_an_edge_and_flags_the_top() -> None:
+    # from the north at 10 m/s below 300 m, an edge to 3 m/s from the east, then 12 m/s from the east
+    profile = WindProfile.from_speed_direction([0.0, 300.0, 300.0, 900.0], [10.0, 10.0, 3.0, 12.0],
+                                               [0.0, 0.0, 90.0, 90.0])
+    north, east = profile.components_at(np.array([0.0, 150.0, 300.0, 600.0, 900.0, 2000.0]))
+    assert north == pytest.approx([-10.0, -10.0, 0.0, 0.0, 0.0, 0.0], abs=1e-12)
+    assert east == pytest.approx([0.0, 0.0, -3.0, -7.5, -12.0, -12.0], abs=1e-12)
     batch = WindBatch([profile])
     table = (batch.altitude_m[0], batch.north_m_s[0], batch.east_m_s[0], 4)
-    for h in (0.0, 150.0, 300.0, 600.0, 900.0):
-        north_c, east_c, flag = wind_at(*table, h)
-        north, east = profile.components_at(h)
-        assert [north_c, east_c] == pytest.approx([float(north), float(east)])
-        assert flag == 0
-    assert wind_at(*table, 950.0)[2] != 0
+    assert wind_at(*table, 600.0)[2] == 0
+    assert wind_at(*table, 950.0)[2] != 0  # above the measured top: held, and said
 
 
 def test_bad_profiles_are_refused_with_the_field() -> None:
