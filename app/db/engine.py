@@ -8,16 +8,19 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
+import orjson
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.orm import Session, sessionmaker
 
 
 def json_dumps(value: Any) -> str:
-    """JSON for the JSON columns: NaN and infinities become null (PostgreSQL refuses them, and no
-    JSON reader understands them); the fast path pays nothing when there are none."""
+    """JSON for the JSON columns, with NaN and infinities as null (PostgreSQL refuses them, and
+    no JSON reader understands them). orjson writes them so by itself, and writes the launch log's
+    entries (the busiest write) about fifteen times faster than the json module; what it refuses
+    (integers beyond 64 bits, keys that are not strings) goes the slow way."""
     try:
-        return json.dumps(value, allow_nan=False)
-    except ValueError:
+        return orjson.dumps(value).decode()
+    except TypeError:  # orjson.JSONEncodeError is a TypeError
         return json.dumps(_finite(value), allow_nan=False)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -81,6 +82,52 @@ class TableRow:
         return cls(_floats(data["relative_direction_deg"]), _floats(data["elevation_deg"]),
                    _floats(data["azimuth_offset_deg"]),
                    np.array([_STATUS_CODES[s] for s in data["status"]], int), **opt)
+
+
+@dataclass(frozen=True)
+class _DirectionGrids:
+    """All rows' direction grids in one array, for interpolating every row in one pass.
+
+    Each row's grid is padded by one point either side across 0/360 deg (so linear interpolation
+    on it is np.interp(..., period=360)) and shifted by ROW_SPACING_DEG times its row number, so
+    that one searchsorted finds the interval in every row at once; the lookup is the busiest call
+    of the service, and per-row numpy calls dominated it.
+    """
+
+    x_deg: np.ndarray  # (total,) padded, shifted grids of all rows, increasing
+    values: np.ndarray  # (3, total) elevation, azimuth offset, not-ok indicator (1.0 where not ok)
+    shift_deg: np.ndarray  # (m,) each row's shift
+    first: np.ndarray  # (m,) index of each row's first point in x_deg
+    last_interval: np.ndarray  # (m,) index of each row's last interval's left point
+
+    ROW_SPACING_DEG = 1000.0  # > the 720 deg a padded row spans
+
+    @classmethod
+    def of(cls, rows: list[TableRow]) -> _DirectionGrids:
+        xs, values, first, last = [], [], [], []
+        start = 0
+        for r, row in enumerate(rows):
+            x = np.asarray(row.relative_direction_deg, float)
+            v = np.vstack([row.elevation_deg, row.azimuth_offset_deg,
+                           (row.status != STATUS_OK).astype(float)])
+            xs.append(np.concatenate([[x[-1] - 360.0], x, [x[0] + 360.0]]) + r * cls.ROW_SPACING_DEG)
+            values.append(np.hstack([v[:, -1:], v, v[:, :1]]))
+            first.append(start)
+            last.append(start + x.size)
+            start += x.size + 2
+        return cls(np.concatenate(xs), np.hstack(values), np.arange(len(rows)) * cls.ROW_SPACING_DEG,
+                   np.array(first), np.array(last))
+
+    def interpolate(self, rel_deg: np.ndarray) -> np.ndarray:
+        """(3, m, N) elevation, azimuth offset and not-ok indicator of every row at (N,)
+        relative directions in [0, 360]."""
+        q = rel_deg[None, :] + self.shift_deg[:, None]
+        k = np.searchsorted(self.x_deg, q, side="right") - 1
+        # minimum/maximum rather than np.clip: clip costs several times more on small arrays
+        k = np.minimum(np.maximum(k, self.first[:, None]), self.last_interval[:, None])
+        x0, x1 = self.x_deg[k], self.x_deg[k + 1]
+        v0, v1 = self.values[:, k], self.values[:, k + 1]
+        return v0 + (q - x0) / (x1 - x0) * (v1 - v0)
 
 
 def _json_floats(values: np.ndarray) -> list[float | None]:
@@ -169,13 +216,9 @@ class CompensationTable:
         off_rows = np.empty((m + 1, rel.size))
         bad_rows = np.zeros((m + 1, rel.size))
         el_rows[0], off_rows[0] = self.nominal.elevation_deg, 0.0
-        for i, row in enumerate(self.rows):
-            x = row.relative_direction_deg
-            el_rows[i + 1] = np.interp(rel, x, row.elevation_deg, period=360.0)
-            off_rows[i + 1] = np.interp(rel, x, row.azimuth_offset_deg, period=360.0)
-            bad_rows[i + 1] = np.interp(rel, x, (row.status != STATUS_OK).astype(float), period=360.0)
+        el_rows[1:], off_rows[1:], bad_rows[1:] = self._direction_grids.interpolate(rel)
         grid = np.concatenate([[0.0], self.speeds_m_s])
-        j = np.clip(np.searchsorted(grid, speed, side="right") - 1, 0, m - 1)
+        j = np.minimum(np.maximum(np.searchsorted(grid, speed, side="right") - 1, 0), m - 1)
         w = (speed - grid[j]) / (grid[j + 1] - grid[j])  # > 1 above the table: extrapolation
         cols = np.arange(rel.size)
 
@@ -187,6 +230,10 @@ class CompensationTable:
         bad = (bad_rows[j, cols] > 0) & (w < 1) | (bad_rows[j + 1, cols] > 0) & (w > 0)
         above = speed > self.speeds_m_s[-1] * (1 + 1e-9)
         return el, np.mod(lam + off, 360.0), off, rel, bad, above
+
+    @cached_property
+    def _direction_grids(self) -> _DirectionGrids:
+        return _DirectionGrids.of(self.rows)  # a stored table never changes: worked out once
 
     # -- serialisation ----------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:

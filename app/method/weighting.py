@@ -40,6 +40,9 @@ class DesignShape:
     altitude_m: np.ndarray
     factor: np.ndarray
     cut_altitude_m: float
+    #: mean_over's answers by the bands' bytes: a stored table weighs every request over the same
+    #: layers, and the exact band means were most of the weighting's time
+    _means: dict[bytes, np.ndarray] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_vehicle(cls, vehicle: Vehicle, h_e_m: float | None = None) -> DesignShape:
@@ -54,11 +57,22 @@ class DesignShape:
 
     def mean_over(self, bottom_m: np.ndarray, top_m: np.ndarray) -> np.ndarray:
         """(n,) mean of s(h) over each band [bottom, top] (exact: s is piecewise linear)."""
+        bottom, top = np.atleast_1d(np.asarray(bottom_m, float)), np.atleast_1d(np.asarray(top_m, float))
+        key = bottom.tobytes() + b"|" + top.tobytes()
+        means = self._means.get(key)
+        if means is None:
+            means = self._band_means(bottom, top)
+            means.setflags(write=False)  # shared by every caller
+            if len(self._means) >= 64:
+                self._means.clear()
+            self._means[key] = means
+        return means
+
+    def _band_means(self, bottom_m: np.ndarray, top_m: np.ndarray) -> np.ndarray:
         alt, factor = design_shape_nodes(self.altitude_m, self.factor, self.cut_altitude_m)
         top = max(TOP_OF_MODEL_M, self.cut_altitude_m)
         return band_means(np.concatenate([alt, [self.cut_altitude_m, top]]),
-                          np.concatenate([factor, [0.0, 0.0]]), np.atleast_1d(bottom_m),
-                          np.atleast_1d(top_m))
+                          np.concatenate([factor, [0.0, 0.0]]), bottom_m, top_m)
 
     def to_dict(self) -> dict[str, Any]:
         return {"altitude_m": self.altitude_m.tolist(), "factor": self.factor.tolist(),

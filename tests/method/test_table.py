@@ -21,6 +21,40 @@ def test_lookup_at_grid_points_returns_the_grid(exact_table) -> None:
         assert s.azimuth_offset_deg == pytest.approx(row.azimuth_offset_deg[k], abs=1e-9)
 
 
+def test_lookup_interpolates_each_row_periodically_like_np_interp() -> None:
+    """Rows with grids of their own (as the exact mode refines them), one unsolved point: the
+    one-pass lookup must read each row as np.interp(..., period=360) does, across 0/360 too."""
+    rng = np.random.default_rng(7)
+    grids = [np.arange(0.0, 360.0, 5.0), np.sort(rng.uniform(0.5, 359.5, 40)),
+             np.concatenate([np.arange(0.0, 180.0, 5.0), np.arange(180.0, 360.0, 2.5)])]
+    rows = []
+    for r, x in enumerate(grids):
+        status = np.zeros(x.size, int)
+        status[5] = 1 if r == 1 else 0
+        elevation = 80 - (r + 1) * np.cos(np.radians(x)) + rng.normal(0, 0.1, x.size)
+        rows.append({"relative_direction_deg": x.tolist(), "elevation_deg": elevation.tolist(),
+                     "azimuth_offset_deg": (10 * (r + 1) * np.sin(np.radians(x))).tolist(),
+                     "status": ["not_converged" if s else "ok" for s in status]})
+    table = CompensationTable.from_dict({
+        "format": "windcomp-compensation-table/1", "mode": "exact", "speeds_m_s": [3.0, 6.0, 9.0],
+        "nominal": {"elevation_deg": 80.0, "azimuth_deg": 0.0, "t_e_s": 30.0, "gamma_p_te_deg": 70.0},
+        "rows": rows})
+    rel = np.concatenate([[0.0, 359.999999, 360.0, grids[1][0], grids[1][-1]], grids[1][3:8],
+                          rng.uniform(0, 360, 200)])
+    for r, row in enumerate(table.rows):
+        speed = np.full(rel.size, table.speeds_m_s[r])
+        el, _az, off, _rel, bad, _above = table.lookup_many(speed, -rel, firing_azimuth_deg=0.0)
+        x = row.relative_direction_deg
+        np.testing.assert_allclose(el, np.interp(np.mod(rel, 360), x, row.elevation_deg, period=360),
+                                   atol=1e-9)
+        np.testing.assert_allclose(off, np.interp(np.mod(rel, 360), x, row.azimuth_offset_deg,
+                                                  period=360), atol=1e-9)
+        unsolved = np.interp(np.mod(rel, 360), x, (row.status != 0).astype(float), period=360) > 0
+        np.testing.assert_array_equal(bad, unsolved)
+    assert bad.sum() == 0 and table.lookup(3.0, -float(grids[1][5]), 0.0).flags == []
+    assert "near_unsolved_point" in table.lookup(6.0, -float(grids[1][5]), 0.0).flags
+
+
 def test_calm_is_the_nominal_and_speed_interpolates(exact_table) -> None:
     calm = exact_table.lookup(0.0, 123.0)
     assert calm.launcher_elevation_deg == exact_table.nominal.elevation_deg

@@ -135,3 +135,17 @@ def test_a_bad_layer_wind_names_the_layer_and_the_quantity(test_analysis) -> Non
     speeds[2] = -1.0
     with pytest.raises(WindError, match="layer 3 wind speed"):
         weigh_layers(_numbered(speeds, [270.0] * N), layers, shape)
+
+
+def test_the_design_shape_remembers_its_band_means_per_set_of_bands() -> None:
+    """mean_over keeps its answers (a table weighs every request over the same layers): a second
+    call gives the same, read-only array; other bands get their own, exact answer."""
+    shape = DesignShape(np.array([0.0, 1000.0]), np.array([1.0, 0.5]), 2000.0)
+    bottom, top = np.array([0.0, 500.0]), np.array([500.0, 1500.0])
+    first = shape.mean_over(bottom, top)
+    # s = 1 - h / 2000 m (the last slope goes on up to the cut at 2000 m): means at mid-band
+    np.testing.assert_allclose(first, [0.875, 0.5])
+    again = shape.mean_over(bottom.copy(), top.copy())
+    assert again is first and not again.flags.writeable
+    other = shape.mean_over(np.array([1000.0, 1500.0]), np.array([1500.0, 2500.0]))
+    np.testing.assert_allclose(other, [0.375, 0.125 / 2])  # zero above the cut
