@@ -24,11 +24,12 @@ from fastapi.staticfiles import StaticFiles
 from sqlalchemy import Engine
 
 from app.api.errors import install_error_handlers
+from app.api.launch_log import LaunchLogWriter
 from app.api.routes import ROUTERS
 from app.api.state import AppState
 from app.config import Settings
 from app.db.bootstrap import ensure_admin_token, load_bundled_vehicles
-from app.db.engine import make_engine, make_sessionmaker, session_scope
+from app.db.engine import WriteLock, make_engine, make_sessionmaker, session_scope
 from app.db.migrate import upgrade_to_head
 from app.jobs.executors import make_executor
 from app.jobs.leader import LeaderLock, lock_file_for
@@ -86,10 +87,11 @@ def start_state(settings: Settings) -> AppState:
         runner.recover()
         runner.start_watchdog()
     return AppState(settings=settings, engine=engine, sessions=sessions, runner=runner, database_url=url,
-                    leader=leader)
+                    leader=leader, launch_log=LaunchLogWriter(sessions, WriteLock(engine)))
 
 
 def stop_state(state: AppState) -> None:
+    state.launch_log.close()
     state.runner.shutdown()
     state.leader.release()
     state.engine.dispose()

@@ -5,6 +5,7 @@
     ComputationError                 422 {"detail": [{"field": "computation", "message"}]}
     NotFoundError                    404 {"detail": "table 7 not found"}
     ConflictError                    409 {"detail": "..."}
+    LaunchLogClosedError             503 {"detail": "..."} (the service is stopping: try again)
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import ValidationError
 
+from app.api.launch_log import LaunchLogClosedError
 from app.db.repositories import ConflictError, NotFoundError
 from app.errors import ComputationError, InputError
 
@@ -61,6 +63,11 @@ async def _conflict(_request: Request, exc: Exception) -> JSONResponse:
     return JSONResponse({"detail": str(exc)}, status_code=status.HTTP_409_CONFLICT)
 
 
+async def _stopping(_request: Request, exc: Exception) -> JSONResponse:
+    return JSONResponse({"detail": str(exc)}, status_code=status.HTTP_503_SERVICE_UNAVAILABLE,
+                        headers={"Retry-After": "5"})
+
+
 def install_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(InputError, _input_error)
     app.add_exception_handler(RequestValidationError, _validation_error)
@@ -68,3 +75,4 @@ def install_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(ComputationError, _computation_error)
     app.add_exception_handler(NotFoundError, _not_found)
     app.add_exception_handler(ConflictError, _conflict)
+    app.add_exception_handler(LaunchLogClosedError, _stopping)

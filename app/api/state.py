@@ -10,6 +10,7 @@ from typing import Any
 from sqlalchemy import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
+from app.api.launch_log import LaunchLogWriter
 from app.config import Settings
 from app.jobs.leader import LeaderLock
 from app.jobs.runner import JobRunner
@@ -23,6 +24,7 @@ class AppState:
     runner: JobRunner
     database_url: str
     leader: LeaderLock
+    launch_log: LaunchLogWriter
     #: parsed tables by id; a stored table never changes, so this cache needs no invalidation
     table_cache: dict[int, Any] = field(default_factory=dict)
     #: parsed soundings by id (stored soundings never change either)

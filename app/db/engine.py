@@ -4,11 +4,17 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
 import orjson
+
+try:
+    import fcntl
+except ImportError:  # not on Windows: WriteLock is then a no-op
+    fcntl = None  # type: ignore[assignment]
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -55,6 +61,36 @@ def make_engine(url: str, **kwargs: Any) -> Engine:
     kwargs.setdefault("pool_size", 10)
     kwargs.setdefault("max_overflow", 30)
     return create_engine(url, **kwargs)
+
+
+class WriteLock:
+    """A lock file beside a SQLite database, held around a transaction that writes.
+
+    SQLite's busy timeout makes a writer that finds the database locked sleep and retry (1, 2, 5,
+    ... up to 100 ms between tries), so two processes that both write often (the launch logs of
+    several API processes) can keep one waiting for a second or more while the other wins every
+    race. A waiter on an flock sleeps in the kernel and wakes the moment the holder lets go.
+    Nothing (a no-op) for other databases, an in-memory SQLite, or where fcntl does not exist.
+    """
+
+    def __init__(self, engine: Engine) -> None:
+        path = engine.url.database if engine.dialect.name == "sqlite" else None
+        self._path = f"{path}.write-lock" if path and path != ":memory:" and fcntl is not None else None
+        self._thread_lock = threading.Lock()  # flock is per open file: threads of a process queue here
+        self._file: Any = None
+
+    def __enter__(self) -> WriteLock:
+        if self._path is not None:
+            self._thread_lock.acquire()
+            if self._file is None:
+                self._file = open(self._path, "a+b")  # kept open for the life of the process
+            fcntl.flock(self._file.fileno(), fcntl.LOCK_EX)
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        if self._path is not None:
+            fcntl.flock(self._file.fileno(), fcntl.LOCK_UN)
+            self._thread_lock.release()
 
 
 def make_sessionmaker(engine: Engine) -> sessionmaker[Session]:

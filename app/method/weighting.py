@@ -180,11 +180,11 @@ def _combine(layers: Layers, speed_m_s: np.ndarray, from_deg: np.ndarray, shape:
     if layers.coverage < 0.999:
         flags = [*flags, f"the layers cover {100 * layers.coverage:.1f} % of the sensitivity: "
                  "the air outside them counts as calm"]
-    parts = [LayerContribution(float(b), float(t), float(w), float(v), float(d), float(s),
-                               float(uu), float(e), float(nn))
-             for b, t, w, v, d, s, uu, e, nn in zip(layers.bottom_m, layers.top_m, layers.weight,
-                                                   speed_m_s, from_deg, s_k, u, east, north,
-                                                   strict=True)]
+    # tolist() hands over Python floats in one call (float() of each numpy scalar cost more than
+    # the weighting itself)
+    columns = np.vstack([layers.bottom_m, layers.top_m, layers.weight, speed_m_s, from_deg, s_k, u, east,
+                         north]).T.tolist()
+    parts = [LayerContribution(*row) for row in columns]
     return WeightedWind(speed, direction, parts, flags)
 
 

@@ -76,6 +76,7 @@ def test_direct_solve_and_sounding(table_api: tuple[Any, int]) -> None:
     assert out["direct"]["difference_elevation_deg"] == pytest.approx(
         solution["launcher_elevation_deg"] - out["setting"]["launcher_elevation_deg"])
     assert r.json()["sounding_id"] == sounding["id"] and r.json()["direct"] is True
+    assert api.get(f"/api/compensations/{r.json()['id']}", role="viewer").json() == r.json()
     job = api.get(f"/api/jobs/{out['direct']['job_id']}").json()
     assert job["kind"] == "direct" and job["status"] == "succeeded"
 

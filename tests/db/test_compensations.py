@@ -55,3 +55,20 @@ def test_search_matches_operator_vehicle_table_sounding_flags_and_note(
         assert ids("testrocket", limit=1, offset=1) == [b]
         assert compensations.count_log(s, q="testrocket") == 3
         assert ids("nobody") == []
+
+
+def test_entries_added_together_get_their_ids_in_order(sessions: sessionmaker[Session],
+                                                       test_vehicle: Vehicle) -> None:
+    """One INSERT ... RETURNING for many entries (the launch log's group commit) must hand each
+    entry its own id, in the order given, on both databases."""
+    with session_scope(sessions) as s:
+        version, _ = vehicles.add_version(s, test_vehicle, source="api", created_by="eng")
+        table_id = tables.add(s, vehicle_version_id=version.id, mode="paper", params={}, request_key="k",
+                              data={}, job_id=None, created_by="eng").id
+        rows = compensations.add_many(s, [
+            {"created_by": f"op{k}", "table_id": table_id, "sounding_id": None, "direct": False,
+             "inputs": {"k": k}, "outputs": {"flags": []}} for k in range(120)])
+    assert [r.inputs["k"] for r in rows] == list(range(120))
+    with session_scope(sessions) as s:
+        for row in rows[::17]:
+            assert compensations.get(s, row.id).inputs == row.inputs

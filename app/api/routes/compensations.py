@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Annotated, Any
 
 import numpy as np
+import orjson
 from fastapi import APIRouter, Query, Response, status
 from fastapi.concurrency import run_in_threadpool
 from sqlalchemy.orm import Session
@@ -19,7 +20,7 @@ from app.api.state import AppState
 from app.core.units import speed_to_m_s
 from app.core.wind import LayerWinds, WindProfile
 from app.db.engine import session_scope
-from app.db.models import CompensationRecord
+from app.db.models import CompensationRecord, utcnow
 from app.db.repositories import compensations, jobs, soundings, tables, vehicles
 from app.errors import InputError
 from app.jobs.tasks import profile_to_dict
@@ -107,30 +108,42 @@ def _public(row: CompensationRecord) -> CompensationPublic:
                               inputs=row.inputs, outputs=row.outputs)
 
 
+def _created(row: CompensationRecord) -> Response:
+    """The 201 answer, CompensationPublic's JSON written by orjson: the launch-log entry's outputs
+    are already plain JSON values, and validating them again through the model cost more than the
+    weighting (tests/api/test_compensations.py holds it equal to what GET returns)."""
+    body = {"id": row.id, "created_at": row.created_at, "created_by": row.created_by,
+            "table_id": row.table_id, "sounding_id": row.sounding_id, "direct": row.direct,
+            "inputs": row.inputs, "outputs": row.outputs}
+    return Response(orjson.dumps(body, option=orjson.OPT_UTC_Z), status.HTTP_201_CREATED,
+                    media_type="application/json")
+
+
 @router.post("", response_model=CompensationPublic, status_code=status.HTTP_201_CREATED)
-async def create_compensation(body: CompensationCreate, principal: OperatorDep,
-                              state: StateDep) -> CompensationPublic:
+async def create_compensation(body: CompensationCreate, principal: OperatorDep, state: StateDep) -> Response:
     """Weighted wind (from `layers` or `sounding_id`, exactly one), the launcher setting read from the
     table, flags (wind above the table, settings outside the launcher's limits, a stale table), and
     with `direct` the direct solve against the same wind. Stored in the launch log."""
     # This is the route a countdown calls most. The common case (typed layers, a table already in
-    # memory, the embedded SQLite file) is about a millisecond of CPU-bound work with no network
-    # wait, so it runs right here: a hop to a worker thread would cost more than it saves. Anything
-    # that can wait (PostgreSQL round trips, a sounding to read, a direct solve) goes to a thread.
+    # memory, the embedded SQLite file, whose reads never wait in WAL mode) is a fraction of a
+    # millisecond of CPU-bound work, so it runs right here: a hop to a worker thread would cost
+    # more than it saves. What can wait (PostgreSQL round trips, a sounding to read, a direct
+    # solve) goes to a thread. The entry is written by the launch log's own thread either way.
     quick = (body.layers is not None and not body.direct and body.table_id in state.table_cache
              and state.engine.dialect.name == "sqlite")
-    if quick:
-        return compensate(body, principal, state)
-    return await run_in_threadpool(compensate, body, principal, state)
+    entry = compute(body, principal, state) if quick else await run_in_threadpool(compute, body, principal,
+                                                                                  state)
+    return _created(await state.launch_log.add(entry))
 
 
-def compensate(body: CompensationCreate, principal: Principal, state: AppState) -> CompensationPublic:
+def compute(body: CompensationCreate, principal: Principal, state: AppState) -> dict[str, Any]:
+    """The launch-log entry of a request (the keywords of compensations.add_many)."""
     with session_scope(state.sessions) as session:
-        return _compensate(body, principal, state, session)
+        return _compute(body, principal, state, session)
 
 
-def _compensate(body: CompensationCreate, principal: Principal, state: AppState,
-                session: Session) -> CompensationPublic:
+def _compute(body: CompensationCreate, principal: Principal, state: AppState,
+             session: Session) -> dict[str, Any]:
     if (body.layers is None) == (body.sounding_id is None):
         raise InputError("layers", "both" if body.layers else "neither",
                          "exactly one of layers and sounding_id")
@@ -175,10 +188,9 @@ def _compensate(body: CompensationCreate, principal: Principal, state: AppState,
                "stale_table": newest > stored.version, "firing_azimuth_deg": firing_azimuth,
                "weighted_wind": weighted.to_dict("m/s"), "setting": setting.to_dict(), "direct": direct,
                "flags": flags, "warnings": warnings}
-    row = compensations.add(session, created_by=principal.name, table_id=body.table_id,
-                            sounding_id=body.sounding_id, direct=body.direct,
-                            inputs=body.model_dump(mode="json", exclude_none=True), outputs=outputs)
-    return _public(row)
+    return {"created_at": utcnow(), "created_by": principal.name, "table_id": body.table_id,
+            "sounding_id": body.sounding_id, "direct": body.direct,
+            "inputs": body.model_dump(mode="json", exclude_none=True), "outputs": outputs}
 
 
 @router.get("", response_model=list[CompensationPublic])

@@ -14,17 +14,24 @@ from app.db.repositories import NotFoundError
 # on the Table, not the mapped class: Session.execute then takes the plain Core path, not the ORM's
 # bulk-insert machinery
 _TABLE = CompensationRecord.__table__
-_INSERT = insert(_TABLE).returning(_TABLE.c.id)
+_INSERT = insert(_TABLE).returning(_TABLE.c.id, sort_by_parameter_order=True)
 
 
 def add(session: Session, *, created_by: str, table_id: int | None, sounding_id: int | None,
         direct: bool, inputs: dict[str, Any], outputs: dict[str, Any]) -> CompensationRecord:
-    """Append an entry. A Core INSERT ... RETURNING rather than the ORM's unit of work: this is the
-    write of the busiest route, and the entry never changes afterwards."""
-    values = {"created_at": utcnow(), "created_by": created_by, "table_id": table_id,
-              "sounding_id": sounding_id, "direct": direct, "inputs": inputs, "outputs": outputs}
-    new_id = session.execute(_INSERT, values).scalar_one()
-    return CompensationRecord(id=new_id, **values)
+    """Append an entry."""
+    return add_many(session, [{"created_by": created_by, "table_id": table_id, "sounding_id": sounding_id,
+                               "direct": direct, "inputs": inputs, "outputs": outputs}])[0]
+
+
+def add_many(session: Session, entries: list[dict[str, Any]]) -> list[CompensationRecord]:
+    """Append entries (each with the keywords of add, and created_at if it was computed earlier
+    than now) in one INSERT ... RETURNING, ids in the entries' order. Core rather than the ORM's
+    unit of work: this is the write of the busiest route, and an entry never changes afterwards."""
+    now = utcnow()
+    values = [{"created_at": now, **entry} for entry in entries]
+    ids = session.execute(_INSERT, values).scalars().all()
+    return [CompensationRecord(id=new_id, **v) for new_id, v in zip(ids, values, strict=True)]
 
 
 def get(session: Session, compensation_id: int) -> CompensationRecord:
