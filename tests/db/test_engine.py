@@ -1,10 +1,15 @@
-"""The JSON written to the JSON columns."""
+"""The engine's helpers: the JSON written to the JSON columns, the SQLite write lock."""
 
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
+from pathlib import Path
 
-from app.db.engine import json_dumps
+import pytest
+
+from app.db.engine import WriteLock, json_dumps, make_engine
 
 
 def test_json_the_fast_encoder_refuses_goes_the_slow_way_with_the_same_rules() -> None:
@@ -14,3 +19,28 @@ def test_json_the_fast_encoder_refuses_goes_the_slow_way_with_the_same_rules() -
                             ({1: [float("inf"), 2.5]}, {"1": [None, 2.5]}),
                             ({"rows": [1.0, float("-inf")]}, {"rows": [1.0, None]})]:
         assert json.loads(json_dumps(value)) == expected
+
+
+def test_the_sqlite_write_lock_excludes_another_process_until_released(tmp_path: Path) -> None:
+    engine = make_engine(f"sqlite:///{tmp_path / 'w.sqlite3'}")
+    probe = ("import fcntl, sys\n"
+             "f = open(sys.argv[1], 'a+b')\n"
+             "try:\n    fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)\n"
+             "except BlockingIOError:\n    sys.exit(3)\n")
+    lock_file = str(tmp_path / "w.sqlite3.write-lock")
+    lock = WriteLock(engine)
+    with lock:
+        held = subprocess.run([sys.executable, "-c", probe, lock_file], check=False)
+    free = subprocess.run([sys.executable, "-c", probe, lock_file], check=False)
+    assert (held.returncode, free.returncode) == (3, 0)
+    with lock:  # taken again by the same process (threads of it queue on a thread lock)
+        pass
+
+
+def test_the_write_lock_is_nothing_for_postgresql_and_in_memory_sqlite(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)  # a lock file made from a relative name would land here
+    for url in ("postgresql+psycopg://postgres@127.0.0.1:5432/none", "sqlite://"):
+        with WriteLock(make_engine(url)):
+            pass
+    assert list(tmp_path.iterdir()) == []
