@@ -10,6 +10,9 @@ from typing import Any
 
 import pytest
 
+from app.db.engine import session_scope
+from app.db.repositories import jobs
+
 from .conftest import ROLES
 
 PUBLIC = None
@@ -81,3 +84,24 @@ def test_matrix(api: Any, caller: str | None) -> None:
         if status >= 500:
             wrong.append(f"{method} {path}: {status} for {caller}")
     assert not wrong, "\n".join(wrong)
+
+
+#: who may cancel a job besides its role minimum: operators only their own, engineers any
+CANCEL_EXPECTED = {None: (401, 401), "viewer": (403, 403), "operator": (200, 403), "engineer": (200, 200),
+                   "admin": (200, 200)}
+
+
+@pytest.mark.parametrize("caller", [None, *ROLES], ids=["no-token", *ROLES])
+def test_cancelling_a_job_by_owner_and_role(api: Any, caller: str | None) -> None:
+    """The one rule beyond the role order: DELETE /api/jobs/{id} on the caller's own queued job and
+    on one someone else started."""
+    owner = f"{caller}-user" if caller else "nobody"
+    with session_scope(api.state.sessions) as session:
+        own = jobs.create(session, "sensitivity", {"vehicle_version_id": 1}, f"own-{caller}", owner).id
+        other = jobs.create(session, "sensitivity", {"vehicle_version_id": 1}, f"other-{caller}",
+                            "someone-else").id
+    got = tuple(api.delete(f"/api/jobs/{job_id}", role=caller).status_code for job_id in (own, other))
+    assert got == CANCEL_EXPECTED[caller]
+    with session_scope(api.state.sessions) as session:
+        cancelled = [jobs.get(session, job_id).status == "cancelled" for job_id in (own, other)]
+    assert cancelled == [status == 200 for status in got]  # refused means left as it was
