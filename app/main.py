@@ -22,6 +22,7 @@ from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import Engine
+from sqlalchemy.orm import Session, sessionmaker
 
 from app.api.errors import install_error_handlers
 from app.api.launch_log import LaunchLogWriter
@@ -87,7 +88,14 @@ def start_state(settings: Settings) -> AppState:
         runner.recover()
         runner.start_watchdog()
     return AppState(settings=settings, engine=engine, sessions=sessions, runner=runner, database_url=url,
-                    leader=leader, launch_log=LaunchLogWriter(sessions, WriteLock(engine)))
+                    leader=leader, launch_log=_launch_log(engine, sessions, url))
+
+
+def _launch_log(engine: Engine, sessions: sessionmaker[Session], url: str) -> LaunchLogWriter:
+    if engine.dialect.name != "sqlite":
+        return LaunchLogWriter(sessions)
+    # writes on the event loop must never wait: a second engine whose busy timeout is zero
+    return LaunchLogWriter(sessions, WriteLock(engine), quick_engine=make_engine(url, busy_timeout_s=0.0))
 
 
 def stop_state(state: AppState) -> None:

@@ -15,7 +15,7 @@ doing; the latencies do (the load average is printed beside them).
 The clients speak HTTP/1.1 on raw asyncio streams so that the load generator spends as little of
 the machine's CPU as possible; the server and the clients share this machine's cores.
 
-Run: .venv/bin/python benchmarks/api.py [--clients 32] [--seconds 20] [--rate 500] [--api-processes 1]
+Run: .venv/bin/python benchmarks/api.py [--clients 32] [--seconds 20] [--rate 500] [--api-processes CORES]
 """
 
 from __future__ import annotations
@@ -185,8 +185,9 @@ def main() -> None:
     parser.add_argument("--no-closed", dest="closed", action="store_false",
                         help="skip the closed-loop phase")
     parser.add_argument("--warmup-seconds", type=float, default=2.0)
-    parser.add_argument("--api-processes", type=int, default=1,
-                        help="server processes sharing the port (windcomp serve --api-processes)")
+    parser.add_argument("--api-processes", type=int, default=os.cpu_count() or 1,
+                        help="server processes sharing the port (windcomp serve --api-processes); "
+                             "default: one per core, as a server that expects this load would run")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="windcomp-bench-") as folder:

@@ -40,12 +40,14 @@ def _finite(value: Any) -> Any:
     return value
 
 
-def make_engine(url: str, **kwargs: Any) -> Engine:
+def make_engine(url: str, busy_timeout_s: float = 30.0, **kwargs: Any) -> Engine:
     """An engine for a SQLAlchemy URL; SQLite gets WAL, foreign keys and a generous busy timeout so
-    that the API process and the pool's worker processes can share one file."""
+    that the API process and the pool's worker processes can share one file (busy_timeout_s 0: a
+    write that finds the file locked fails at once, for callers that must not wait)."""
     kwargs.setdefault("json_serializer", json_dumps)
     if url.startswith("sqlite"):
-        engine = create_engine(url, connect_args={"check_same_thread": False, "timeout": 30}, **kwargs)
+        engine = create_engine(url, connect_args={"check_same_thread": False,
+                                                    "timeout": busy_timeout_s}, **kwargs)
 
         @event.listens_for(engine, "connect")
         def _sqlite_pragmas(dbapi_conn: Any, _record: Any) -> None:
@@ -53,7 +55,7 @@ def make_engine(url: str, **kwargs: Any) -> Engine:
             cursor.execute("PRAGMA journal_mode=WAL")
             cursor.execute("PRAGMA synchronous=NORMAL")
             cursor.execute("PRAGMA foreign_keys=ON")
-            cursor.execute("PRAGMA busy_timeout=30000")
+            cursor.execute(f"PRAGMA busy_timeout={int(busy_timeout_s * 1000)}")
             cursor.close()
 
         return engine
@@ -79,18 +81,36 @@ class WriteLock:
         self._thread_lock = threading.Lock()  # flock is per open file: threads of a process queue here
         self._file: Any = None
 
-    def __enter__(self) -> WriteLock:
-        if self._path is not None:
-            self._thread_lock.acquire()
+    def acquire(self, blocking: bool = True) -> bool:
+        """Take the lock, waiting for it unless `blocking` is False; True if taken (let go with
+        release). Always True where the lock is a no-op."""
+        if self._path is None:
+            return True
+        if not self._thread_lock.acquire(blocking=blocking):
+            return False
+        try:
             if self._file is None:
-                self._file = open(self._path, "a+b")  # kept open for the life of the process
-            fcntl.flock(self._file.fileno(), fcntl.LOCK_EX)
-        return self
+                self._file = open(self._path, "a+b")  # noqa: SIM115 (open for the process's life)
+            fcntl.flock(self._file.fileno(), fcntl.LOCK_EX if blocking else fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:  # not blocking, and another process holds it
+            self._thread_lock.release()
+            return False
+        except BaseException:
+            self._thread_lock.release()
+            raise
+        return True
 
-    def __exit__(self, *_exc: object) -> None:
+    def release(self) -> None:
         if self._path is not None:
             fcntl.flock(self._file.fileno(), fcntl.LOCK_UN)
             self._thread_lock.release()
+
+    def __enter__(self) -> WriteLock:
+        self.acquire()
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        self.release()
 
 
 def make_sessionmaker(engine: Engine) -> sessionmaker[Session]:

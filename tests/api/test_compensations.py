@@ -4,10 +4,13 @@ stale tables, and turns bad input into 422s naming the field."""
 from __future__ import annotations
 
 import copy
+import threading
+import time
 from typing import Any
 
 import numpy as np
 import pytest
+from sqlalchemy import text
 
 from app.core.units import KT
 from app.core.wind import LayerWinds
@@ -152,3 +155,33 @@ def test_the_launch_log_is_searched_by_the_service(table_api: tuple[Any, int]) -
     assert found("nobody") == ([], "0")
     r = api.get("/api/compensations", role="viewer", params={"q": "x" * 201})
     assert r.status_code == 422 and r.json()["detail"][0]["field"] == "q"
+
+
+def test_a_locked_database_holds_back_the_entry_but_no_other_request(table_api: tuple[Any, int]) -> None:
+    """Another writer holds SQLite's lock: the compensation waits (it is answered only once its
+    entry is stored) while the service goes on answering everything else."""
+    api, table_id = table_api
+    body = {"table_id": table_id, "layers": _layers(_table(api, table_id), 5.0, 200.0)}
+    assert api.post("/api/compensations", role="operator", json=body).status_code == 201
+    written_on_the_loop = api.state.launch_log.quick_batches
+    assert written_on_the_loop >= 1  # the common case: no hand-over to a thread
+    blocker = api.state.sessions()
+    blocker.execute(text("BEGIN IMMEDIATE"))
+    answer: dict[str, Any] = {}
+    waiting = threading.Thread(target=lambda: answer.update(r=api.post("/api/compensations", role="operator",
+                                                                       json=body)))
+    waiting.start()
+    try:
+        time.sleep(0.3)
+        started = time.monotonic()
+        assert api.get("/api/health", role=None).status_code == 200
+        assert api.get("/api/compensations", role="viewer").status_code == 200
+        assert time.monotonic() - started < 2.0 and waiting.is_alive() and "r" not in answer
+    finally:
+        blocker.rollback()
+        blocker.close()
+    waiting.join(30)
+    assert answer["r"].status_code == 201, answer["r"].text
+    entry = answer["r"].json()
+    assert api.get(f"/api/compensations/{entry['id']}", role="viewer").json() == entry
+    assert api.state.launch_log.quick_batches == written_on_the_loop  # that one went by the thread

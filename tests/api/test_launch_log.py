@@ -3,6 +3,9 @@ transaction under load, one bad entry failing alone, nothing queued lost at shut
 
 from __future__ import annotations
 
+import asyncio
+import subprocess
+import sys
 import threading
 from pathlib import Path
 
@@ -12,8 +15,9 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, sessionmaker
 
 from app.api.launch_log import LaunchLogClosedError, LaunchLogWriter
-from app.db.engine import make_engine, make_sessionmaker, session_scope
+from app.db.engine import WriteLock, make_engine, make_sessionmaker, session_scope
 from app.db.migrate import upgrade_to_head
+from app.db.models import CompensationRecord
 from app.db.repositories import compensations, tables, vehicles
 
 
@@ -93,3 +97,71 @@ def test_close_writes_what_is_queued_then_refuses(sessions_and_table) -> None:
         assert compensations.count_log(s) == 50
     with pytest.raises(LaunchLogClosedError):
         writer.submit(_entry(table_id, 99))
+
+
+def _quick_writer(sessions: sessionmaker[Session]) -> LaunchLogWriter:
+    engine = sessions.kw["bind"]
+    return LaunchLogWriter(sessions, WriteLock(engine),
+                           quick_engine=make_engine(str(engine.url), busy_timeout_s=0.0))
+
+
+def test_on_the_loop_one_turns_entries_share_one_transaction(sessions_and_table) -> None:
+    sessions, table_id, commits = sessions_and_table
+    writer = _quick_writer(sessions)
+
+    async def post_many() -> list[CompensationRecord]:
+        return await asyncio.gather(*(writer.add(_entry(table_id, k)) for k in range(40)))
+
+    rows = asyncio.run(post_many())
+    writer.close()
+    assert [r.inputs["k"] for r in rows] == list(range(40)) and len({r.id for r in rows}) == 40
+    assert writer.quick_batches == 1 and commits == []  # one transaction, none by the thread
+    with session_scope(sessions) as s:
+        assert compensations.count_log(s) == 40
+
+
+def test_a_locked_database_sends_the_entries_to_the_thread_and_the_loop_goes_on(sessions_and_table) -> None:
+    """While another connection holds SQLite's write lock, add() must neither fail nor block the
+    event loop: the entries wait in the thread, and are written once the lock is let go."""
+    sessions, table_id, _commits = sessions_and_table
+    writer = _quick_writer(sessions)
+    blocker = sessions()
+    blocker.execute(text("BEGIN IMMEDIATE"))
+
+    async def scenario() -> tuple[list[CompensationRecord], int]:
+        adds = asyncio.gather(*(writer.add(_entry(table_id, k)) for k in range(5)))
+        ticks = 0
+        for _ in range(20):  # the loop keeps turning while the writes wait
+            await asyncio.sleep(0.01)
+            ticks += 1
+        assert not adds.done()
+        blocker.rollback()
+        return await asyncio.wait_for(adds, 30), ticks
+
+    rows, ticks = asyncio.run(scenario())
+    blocker.close()
+    writer.close()
+    assert ticks == 20 and [r.inputs["k"] for r in rows] == list(range(5))
+    assert writer.quick_batches == 0
+    with session_scope(sessions) as s:
+        assert compensations.count_log(s) == 5
+
+
+def test_another_process_holding_the_lock_file_sends_the_entries_to_the_thread(sessions_and_table,
+                                                                                tmp_path: Path) -> None:
+    sessions, table_id, _commits = sessions_and_table
+    writer = _quick_writer(sessions)
+    lock_file = f"{sessions.kw['bind'].url.database}.write-lock"
+    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, sys, time\n"
+                               "f = open(sys.argv[1], 'a+b'); fcntl.flock(f.fileno(), fcntl.LOCK_EX)\n"
+                               "print('held', flush=True); time.sleep(0.5)", lock_file],
+                              stdout=subprocess.PIPE, text=True)
+    assert holder.stdout is not None and holder.stdout.readline().strip() == "held"
+
+    async def add_one() -> CompensationRecord:
+        return await writer.add(_entry(table_id, 7))
+
+    row = asyncio.run(add_one())  # waits in the thread until the other process lets go
+    holder.wait(10)
+    writer.close()
+    assert row.inputs == {"k": 7} and writer.quick_batches == 0
