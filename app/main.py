@@ -94,8 +94,10 @@ def start_state(settings: Settings) -> AppState:
 def _launch_log(engine: Engine, sessions: sessionmaker[Session], url: str) -> LaunchLogWriter:
     if engine.dialect.name != "sqlite":
         return LaunchLogWriter(sessions)
-    # writes on the event loop must never wait: a second engine whose busy timeout is zero
-    return LaunchLogWriter(sessions, WriteLock(engine), quick_engine=make_engine(url, busy_timeout_s=0.0))
+    # writes on the event loop must never wait: a second engine whose busy timeout is zero and whose
+    # commits never checkpoint (the writer thread does, now and then)
+    quick = make_engine(url, busy_timeout_s=0.0, auto_checkpoint=False)
+    return LaunchLogWriter(sessions, WriteLock(engine), quick_engine=quick)
 
 
 def stop_state(state: AppState) -> None:

@@ -30,13 +30,17 @@ from typing import Any
 from sqlalchemy import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
-from app.db.engine import WriteLock, make_sessionmaker, session_scope
+from app.db.engine import WriteLock, make_sessionmaker, session_scope, wal_checkpoint
 from app.db.models import CompensationRecord
 from app.db.repositories import compensations
 
 log = logging.getLogger("windcomp")
 
 _Item = tuple[dict[str, Any], "Future[CompensationRecord]"]
+_CHECKPOINT: Any = object()  # a queue item: checkpoint the write-ahead log
+
+#: entries written on the event loop between two checkpoints (about 7 kB each)
+CHECKPOINT_EVERY_ENTRIES = 200
 
 
 def _pass_on(target: asyncio.Future[CompensationRecord], source: asyncio.Future[CompensationRecord]) -> None:
@@ -69,7 +73,10 @@ class LaunchLogWriter:
         self._pending: list[tuple[dict[str, Any], asyncio.Future[CompensationRecord]]] = []
         self.quick_batches = 0  # transactions written on the event loop (for tests and curiosity)
         self._max_batch = max_batch
-        self._queue: queue.SimpleQueue[_Item | None] = queue.SimpleQueue()
+        self._queue: queue.SimpleQueue[Any] = queue.SimpleQueue()  # _Item, _CHECKPOINT or None (stop)
+        self._since_checkpoint = 0
+        self._checkpoint_queued = False
+        self.checkpoints = 0
         self._closing = False
         self._thread = threading.Thread(target=self._run, name="windcomp-launch-log", daemon=True)
         self._thread.start()
@@ -100,6 +107,10 @@ class LaunchLogWriter:
         batch, self._pending = self._pending, []
         rows = self._write_without_waiting([entry for entry, _ in batch])
         if rows is not None:
+            self._since_checkpoint += len(rows)
+            if self._since_checkpoint >= CHECKPOINT_EVERY_ENTRIES and not self._checkpoint_queued:
+                self._since_checkpoint, self._checkpoint_queued = 0, True
+                self._queue.put(_CHECKPOINT)
             for (_entry, future), row in zip(batch, rows, strict=True):
                 if not future.done():
                     future.set_result(row)
@@ -148,23 +159,41 @@ class LaunchLogWriter:
     def _run(self) -> None:
         stop = False
         while not stop:
-            batch: list[_Item] = []
+            batch: list[tuple[dict[str, Any], Future[CompensationRecord] | None]] = []
+            checkpoint = False
             item = self._queue.get()
-            while item is not None:
-                # A future cancelled meanwhile (its request gone) still gets its entry written: the
-                # setting was computed and may have been read. set_running_or_notify_cancel makes
-                # a later cancel() fail, so set_result below cannot race it.
-                entry, future = item
-                batch.append((entry, future if future.set_running_or_notify_cancel() else None))
+            while True:
+                if item is None:
+                    stop = True
+                    break
+                if item is _CHECKPOINT:
+                    checkpoint = True
+                else:
+                    # A future cancelled meanwhile (its request gone) still gets its entry written:
+                    # the setting was computed and may have been read. set_running_or_notify_cancel
+                    # makes a later cancel() fail, so set_result cannot race it.
+                    entry, future = item
+                    batch.append((entry, future if future.set_running_or_notify_cancel() else None))
                 if len(batch) >= self._max_batch:
                     break
                 try:
                     item = self._queue.get_nowait()
                 except queue.Empty:
                     break
-            stop = item is None
             if batch:
                 self._write(batch)
+            if checkpoint:
+                self._checkpoint()
+
+    def _checkpoint(self) -> None:
+        try:
+            with session_scope(self._sessions) as session:
+                wal_checkpoint(session)
+            self.checkpoints += 1
+        except Exception:  # the next one will do; SQLite checkpoints at the latest when it closes
+            log.exception("a checkpoint of the launch log's database failed")
+        finally:
+            self._checkpoint_queued = False
 
     def _write(self, batch: list[tuple[dict[str, Any], Future[CompensationRecord] | None]]) -> None:
         try:

@@ -15,7 +15,7 @@ try:
     import fcntl
 except ImportError:  # not on Windows: WriteLock is then a no-op
     fcntl = None  # type: ignore[assignment]
-from sqlalchemy import Engine, create_engine, event
+from sqlalchemy import Engine, create_engine, event, text
 from sqlalchemy.orm import Session, sessionmaker
 
 
@@ -40,10 +40,13 @@ def _finite(value: Any) -> Any:
     return value
 
 
-def make_engine(url: str, busy_timeout_s: float = 30.0, **kwargs: Any) -> Engine:
+def make_engine(url: str, busy_timeout_s: float = 30.0, auto_checkpoint: bool = True,
+                **kwargs: Any) -> Engine:
     """An engine for a SQLAlchemy URL; SQLite gets WAL, foreign keys and a generous busy timeout so
-    that the API process and the pool's worker processes can share one file (busy_timeout_s 0: a
-    write that finds the file locked fails at once, for callers that must not wait)."""
+    that the API process and the pool's worker processes can share one file. For callers that must
+    not wait (the event loop): busy_timeout_s 0, a write that finds the file locked fails at once;
+    auto_checkpoint False, a commit never copies the write-ahead log into the database file (some
+    milliseconds, fsync included), so someone else must call wal_checkpoint."""
     kwargs.setdefault("json_serializer", json_dumps)
     if url.startswith("sqlite"):
         engine = create_engine(url, connect_args={"check_same_thread": False,
@@ -55,6 +58,8 @@ def make_engine(url: str, busy_timeout_s: float = 30.0, **kwargs: Any) -> Engine
             cursor.execute("PRAGMA journal_mode=WAL")
             cursor.execute("PRAGMA synchronous=NORMAL")
             cursor.execute("PRAGMA foreign_keys=ON")
+            if not auto_checkpoint:
+                cursor.execute("PRAGMA wal_autocheckpoint=0")
             cursor.execute(f"PRAGMA busy_timeout={int(busy_timeout_s * 1000)}")
             cursor.close()
 
@@ -111,6 +116,13 @@ class WriteLock:
 
     def __exit__(self, *_exc: object) -> None:
         self.release()
+
+
+def wal_checkpoint(session: Session) -> None:
+    """Copy SQLite's write-ahead log into the database file as far as it can without waiting for
+    readers or writers (PASSIVE); nothing on other databases."""
+    if session.get_bind().dialect.name == "sqlite":
+        session.execute(text("PRAGMA wal_checkpoint(PASSIVE)"))
 
 
 def make_sessionmaker(engine: Engine) -> sessionmaker[Session]:

@@ -212,24 +212,24 @@ class CompensationTable:
         speed = np.asarray(speed_m_s, float)
         rel = np.mod(lam - np.asarray(from_deg, float), 360.0)
         m = self.speeds_m_s.size
-        el_rows = np.empty((m + 1, rel.size))
-        off_rows = np.empty((m + 1, rel.size))
-        bad_rows = np.zeros((m + 1, rel.size))
-        el_rows[0], off_rows[0] = self.nominal.elevation_deg, 0.0
-        el_rows[1:], off_rows[1:], bad_rows[1:] = self._direction_grids.interpolate(rel)
-        grid = np.concatenate([[0.0], self.speeds_m_s])
+        # (3, m + 1, N): elevation, azimuth offset and not-ok indicator at V = 0 (the nominal)
+        # and at each design speed; one array so that each step below is one numpy call
+        rows = np.empty((3, m + 1, rel.size))
+        rows[:, 0] = [[self.nominal.elevation_deg], [0.0], [0.0]]
+        rows[:, 1:] = self._direction_grids.interpolate(rel)
+        grid = self._speed_grid
         j = np.minimum(np.maximum(np.searchsorted(grid, speed, side="right") - 1, 0), m - 1)
         w = (speed - grid[j]) / (grid[j + 1] - grid[j])  # > 1 above the table: extrapolation
         cols = np.arange(rel.size)
-
-        def blend(rows: np.ndarray) -> np.ndarray:
-            return rows[j, cols] + w * (rows[j + 1, cols] - rows[j, cols])
-
-        el = blend(el_rows)
-        off = blend(off_rows)
-        bad = (bad_rows[j, cols] > 0) & (w < 1) | (bad_rows[j + 1, cols] > 0) & (w > 0)
+        lower, upper = rows[:, j, cols], rows[:, j + 1, cols]
+        el, off = lower[:2] + w * (upper[:2] - lower[:2])
+        bad = (lower[2] > 0) & (w < 1) | (upper[2] > 0) & (w > 0)
         above = speed > self.speeds_m_s[-1] * (1 + 1e-9)
         return el, np.mod(lam + off, 360.0), off, rel, bad, above
+
+    @cached_property
+    def _speed_grid(self) -> np.ndarray:
+        return np.concatenate([[0.0], self.speeds_m_s])
 
     @cached_property
     def _direction_grids(self) -> _DirectionGrids:

@@ -102,7 +102,8 @@ def test_close_writes_what_is_queued_then_refuses(sessions_and_table) -> None:
 def _quick_writer(sessions: sessionmaker[Session]) -> LaunchLogWriter:
     engine = sessions.kw["bind"]
     return LaunchLogWriter(sessions, WriteLock(engine),
-                           quick_engine=make_engine(str(engine.url), busy_timeout_s=0.0))
+                           quick_engine=make_engine(str(engine.url), busy_timeout_s=0.0,
+                                                    auto_checkpoint=False))
 
 
 def test_on_the_loop_one_turns_entries_share_one_transaction(sessions_and_table) -> None:
@@ -165,3 +166,30 @@ def test_another_process_holding_the_lock_file_sends_the_entries_to_the_thread(s
     holder.wait(10)
     writer.close()
     assert row.inputs == {"k": 7} and writer.quick_batches == 0
+
+
+def test_the_thread_checkpoints_what_the_loop_writes(sessions_and_table) -> None:
+    """Commits on the loop never checkpoint (a checkpoint there would stall every request): the
+    thread must, or the write-ahead log would grow with every entry."""
+    sessions, table_id, _commits = sessions_and_table
+    writer = _quick_writer(sessions)
+    wal = Path(f"{sessions.kw['bind'].url.database}-wal")
+    padding = "x" * 5000  # about the size of a real entry
+
+    async def rounds() -> int:
+        largest = 0
+        for r in range(20):
+            await asyncio.gather(*(writer.add({**_entry(table_id, 100 * r + k), "outputs": {"p": padding}})
+                                   for k in range(100)))
+            await asyncio.sleep(0.02)  # let the thread run its checkpoint
+            largest = max(largest, wal.stat().st_size)
+        return largest
+
+    largest_wal = asyncio.run(rounds())
+    checkpoints = writer.checkpoints
+    writer.close()
+    assert writer.quick_batches == 20 and checkpoints >= 5
+    # 2,000 entries of 5 kB: 10 MB of log without checkpoints; with them the log is reused
+    assert largest_wal < 4_000_000, largest_wal
+    with session_scope(sessions) as s:
+        assert compensations.count_log(s) == 2000

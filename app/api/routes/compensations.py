@@ -4,6 +4,8 @@ stored sounding, optionally with a direct solve; every answer is written to the 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from contextlib import ExitStack
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -41,22 +43,25 @@ class StoredTable:
     version: int
 
 
-def stored_table(state: AppState, session: Session, table_id: int) -> StoredTable:
+SessionFn = Callable[[], Session]
+
+
+def stored_table(state: AppState, session: SessionFn, table_id: int) -> StoredTable:
     def load() -> StoredTable:
-        row, version, _newest = tables.get(session, table_id)
+        row, version, _newest = tables.get(session(), table_id)
         return StoredTable(CompensationTable.from_dict(row.data), version.id, version.name, version.version)
 
     return state.cached(state.table_cache, table_id, load)
 
 
-def newest_version(state: AppState, session: Session, vehicle: str) -> int:
+def newest_version(state: AppState, session: SessionFn, vehicle: str) -> int:
     """The vehicle's newest version number, remembered for NEWEST_VERSION_TTL_S (a new version stored
     through this process clears it at once; through another, the stale flag shows within that time)."""
     now = time.monotonic()
     cached = state.newest_version_cache.get(vehicle)
     if cached is not None and cached[1] > now:
         return int(cached[0])
-    number = vehicles.newest_version_number(session, vehicle)
+    number = vehicles.newest_version_number(session(), vehicle)
     state.newest_version_cache[vehicle] = (number, now + NEWEST_VERSION_TTL_S)
     return number
 
@@ -137,13 +142,21 @@ async def create_compensation(body: CompensationCreate, principal: OperatorDep, 
 
 
 def compute(body: CompensationCreate, principal: Principal, state: AppState) -> dict[str, Any]:
-    """The launch-log entry of a request (the keywords of compensations.add_many)."""
-    with session_scope(state.sessions) as session:
+    """The launch-log entry of a request (the keywords of compensations.add_many). A session is
+    opened only if something is not in memory yet (usually nothing is missing)."""
+    with ExitStack() as stack:
+        opened: list[Session] = []
+
+        def session() -> Session:
+            if not opened:
+                opened.append(stack.enter_context(session_scope(state.sessions)))
+            return opened[0]
+
         return _compute(body, principal, state, session)
 
 
 def _compute(body: CompensationCreate, principal: Principal, state: AppState,
-             session: Session) -> dict[str, Any]:
+             session: SessionFn) -> dict[str, Any]:
     if (body.layers is None) == (body.sounding_id is None):
         raise InputError("layers", "both" if body.layers else "neither",
                          "exactly one of layers and sounding_id")
@@ -161,8 +174,8 @@ def _compute(body: CompensationCreate, principal: Principal, state: AppState,
     else:
         assert body.sounding_id is not None
         sounding_id = body.sounding_id
-        sounding = state.cached(state.sounding_cache, sounding_id,
-                                lambda: read_stored(soundings.get(session, sounding_id, with_original=True)))
+        sounding = state.cached(state.sounding_cache, sounding_id, lambda: read_stored(
+            soundings.get(session(), sounding_id, with_original=True)))
         profile = sounding.wind_profile()
         weighted = weigh_profile(profile, table.layers, table.design_shape)
         warnings += list(sounding.warnings)
@@ -171,7 +184,8 @@ def _compute(body: CompensationCreate, principal: Principal, state: AppState,
     firing_azimuth = table.nominal.azimuth_deg if body.firing_azimuth_deg is None else body.firing_azimuth_deg
     setting = table.lookup(weighted.speed_m_s, weighted.from_deg, firing_azimuth)
     flags = list(setting.flags) + (["stale_table"] if newest > stored.version else [])
-    warnings += list(weighted.flags) + [t for t in setting.to_dict()["flag_messages"]]
+    setting_out = setting.to_dict()
+    warnings += list(weighted.flags) + list(setting_out["flag_messages"])
     if "stale_table" in flags:
         warnings.append(f"the table was built for {stored.vehicle} version {stored.version}; the "
                         f"vehicle is now at version {newest}: build a new table")
@@ -186,7 +200,7 @@ def _compute(body: CompensationCreate, principal: Principal, state: AppState,
             flags.append("direct_not_converged")
     outputs = {"vehicle": {"name": stored.vehicle, "version": stored.version, "latest_version": newest},
                "stale_table": newest > stored.version, "firing_azimuth_deg": firing_azimuth,
-               "weighted_wind": weighted.to_dict("m/s"), "setting": setting.to_dict(), "direct": direct,
+               "weighted_wind": weighted.to_dict("m/s"), "setting": setting_out, "direct": direct,
                "flags": flags, "warnings": warnings}
     return {"created_at": utcnow(), "created_by": principal.name, "table_id": body.table_id,
             "sounding_id": body.sounding_id, "direct": body.direct,
