@@ -57,8 +57,8 @@ class Settings(BaseSettings):
     #: how long a checked bearer token is trusted without asking the database again (s)
     token_cache_s: float = 5.0
     #: after start, exempt the long-lived objects from full garbage collections (gc.freeze): they
-    #: otherwise stall requests every few seconds; tests that build many apps in one process turn
-    #: it off
+    #: otherwise stall requests every few seconds; and collect young objects less often. Tests that
+    #: build many apps in one process turn it off
     gc_freeze: bool = True
     #: print the generated first admin token (the CLI turns this off for tests)
     print_first_token: bool = True

@@ -119,6 +119,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         if settings.gc_freeze:
             gc.collect()
             gc.freeze()
+            # A request allocates thousands of short-lived objects: collect the young ones every
+            # 50,000 allocations rather than every 700 (benchmarks/api.py: 0.77 -> 0.74 ms of CPU
+            # per request, closed-loop throughput 2,300 -> 2,400 requests/s)
+            gc.set_threshold(50_000, 20, 100)
         try:
             yield
         finally:

@@ -77,8 +77,12 @@ async def authenticate(state: StateDep, credentials: Annotated[HTTPAuthorization
     return principal
 
 
-def require(role: str) -> Callable[[Principal], Awaitable[Principal]]:
-    async def check(principal: Annotated[Principal, Depends(authenticate)]) -> Principal:
+def require(role: str) -> Callable[..., Awaitable[Principal]]:
+    # one dependency that authenticates and checks (rather than check depending on authenticate):
+    # every level of dependencies costs each request its own share of FastAPI's solving
+    async def check(state: StateDep, credentials: Annotated[HTTPAuthorizationCredentials | None,
+                                                            Depends(_bearer)]) -> Principal:
+        principal = await authenticate(state, credentials)
         if not principal.at_least(role):
             raise HTTPException(status.HTTP_403_FORBIDDEN,
                                 f"this needs the role {role} or higher; token {principal.name!r} has "

@@ -18,16 +18,22 @@ SPEED_UNITS: dict[str, float] = {"m/s": 1.0, "ft/s": FT, "kt": KT, "mph": MPH, "
 LENGTH_UNITS: dict[str, float] = {"m": 1.0, "ft": FT, "km": 1000.0}
 
 
+def speed_unit_size(unit: str) -> float:
+    """The size of a speed unit (one of SPEED_UNITS) in m/s."""
+    size = SPEED_UNITS.get(unit)
+    if size is None:
+        raise InputError("units", unit, f"one of {', '.join(SPEED_UNITS)}")
+    return size
+
+
 def speed_to_m_s(value: float, unit: str) -> float:
     """Convert a speed given in `unit` (one of SPEED_UNITS) to m/s."""
-    if unit not in SPEED_UNITS:
-        raise InputError("units", unit, f"one of {', '.join(SPEED_UNITS)}")
-    return value * SPEED_UNITS[unit]
+    return value * speed_unit_size(unit)
 
 
 def speed_from_m_s(value: float, unit: str) -> float:
     """Convert a speed in m/s to `unit` (one of SPEED_UNITS)."""
-    return value / SPEED_UNITS[unit] if unit in SPEED_UNITS else speed_to_m_s(value, unit)
+    return value / speed_unit_size(unit)
 
 
 def unit_suffix(unit: str) -> str:

@@ -14,11 +14,12 @@ the piecewise-linear profiles of app.core.wind, sharp edges included: band_means
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from functools import lru_cache
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from app.core.units import speed_from_m_s, unit_suffix
+from app.core.units import FT, speed_from_m_s, speed_unit_size, unit_suffix
 from app.core.vehicle import Vehicle
 from app.core.wind import (
     TOP_OF_MODEL_M,
@@ -121,9 +122,10 @@ def band_means(altitude_m: np.ndarray, values: np.ndarray, bottom_m: np.ndarray,
     return means.reshape((b.size, *v.shape[1:]))
 
 
-@dataclass(frozen=True)
-class LayerContribution:
-    """One layer's part in the weighted wind (heights m, speeds m/s, directions FROM, deg)."""
+class LayerContribution(NamedTuple):
+    """One layer's part in the weighted wind (heights m, speeds m/s, directions FROM, deg).
+    A named tuple: made for every layer of every compensation, and a frozen dataclass's
+    constructor costs several times more."""
 
     bottom_m: float
     top_m: float
@@ -136,14 +138,23 @@ class LayerContribution:
     north_m_s: float  # w u cos(theta): this layer's part of N
 
     def to_dict(self, unit: str = "m/s") -> dict[str, float]:
-        sfx = unit_suffix(unit)
+        # the unit's size and keys once per unit, not four times per layer: this runs for every
+        # layer of every compensation the service answers
+        size = speed_unit_size(unit)
+        speed, surface, east, north = _speed_keys(unit)
         return {"bottom_m": self.bottom_m, "top_m": self.top_m,
-                "bottom_ft": self.bottom_m / 0.3048, "top_ft": self.top_m / 0.3048,
-                "weight": self.weight, f"speed_{sfx}": speed_from_m_s(self.speed_m_s, unit),
+                "bottom_ft": self.bottom_m / FT, "top_ft": self.top_m / FT,
+                "weight": self.weight, speed: self.speed_m_s / size,
                 "from_deg": self.from_deg, "shape_factor": self.shape_factor,
-                f"surface_equivalent_{sfx}": speed_from_m_s(self.surface_equivalent_m_s, unit),
-                f"contribution_east_{sfx}": speed_from_m_s(self.east_m_s, unit),
-                f"contribution_north_{sfx}": speed_from_m_s(self.north_m_s, unit)}
+                surface: self.surface_equivalent_m_s / size, east: self.east_m_s / size,
+                north: self.north_m_s / size}
+
+
+@lru_cache(maxsize=16)
+def _speed_keys(unit: str) -> tuple[str, str, str, str]:
+    sfx = unit_suffix(unit)
+    return (f"speed_{sfx}", f"surface_equivalent_{sfx}", f"contribution_east_{sfx}",
+            f"contribution_north_{sfx}")
 
 
 @dataclass(frozen=True)
