@@ -33,6 +33,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import httpx
 import yaml
@@ -141,6 +142,16 @@ async def load(port: int, request: bytes, clients: int, seconds: float,
     return latencies, statuses, time.perf_counter() - start
 
 
+def run(main: Any) -> Any:
+    """asyncio.run on uvloop where it is installed (the service's own loop): the load generator
+    shares the cores with the server, and uvloop spends less of them per request."""
+    try:
+        import uvloop
+    except ImportError:
+        return asyncio.run(main)
+    return uvloop.run(main)
+
+
 def cpu_seconds(group: int) -> float:
     """User + system CPU time so far of every process in a process group (the server, its API
     processes and its pool), from Linux /proc, s."""
@@ -196,12 +207,12 @@ def main() -> None:
         try:
             body, token = prepare(f"http://127.0.0.1:{port}")
             request = raw_request(port, token, body)
-            asyncio.run(load(port, request, args.clients, args.warmup_seconds))  # warm caches and pools
+            run(load(port, request, args.clients, args.warmup_seconds))  # warm caches and pools
             phases = ([("closed loop", None)] if args.closed else []) + \
                 ([("open loop", args.rate)] if args.rate > 0 else [])
             for name, rate in phases:
                 cpu_before = cpu_seconds(server.pid)
-                latencies, statuses, elapsed = asyncio.run(load(port, request, args.clients, args.seconds,
+                latencies, statuses, elapsed = run(load(port, request, args.clients, args.seconds,
                                                                 rate))
                 what = ("as fast as answers come" if rate is None
                         else f"{rate:.0f} requests/s offered on a fixed schedule")

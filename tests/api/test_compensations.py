@@ -185,3 +185,13 @@ def test_a_locked_database_holds_back_the_entry_but_no_other_request(table_api: 
     entry = answer["r"].json()
     assert api.get(f"/api/compensations/{entry['id']}", role="viewer").json() == entry
     assert api.state.launch_log.quick_batches == written_on_the_loop  # that one went by the thread
+
+
+def test_a_service_that_is_stopping_answers_503_and_stores_nothing(table_api: tuple[Any, int]) -> None:
+    api, table_id = table_api
+    body = {"table_id": table_id, "layers": _layers(_table(api, table_id), 5.0, 200.0)}
+    assert api.post("/api/compensations", role="operator", json=body).status_code == 201
+    api.state.launch_log.close()  # as the lifespan does when the server stops
+    r = api.post("/api/compensations", role="operator", json=body)
+    assert r.status_code == 503 and r.headers["Retry-After"] == "5" and "stopping" in r.json()["detail"]
+    assert len(api.get("/api/compensations", role="viewer").json()) == 1
