@@ -6,6 +6,7 @@ their units. Long computations show progress on stderr.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -44,9 +45,26 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="print JSON")]
 UnitsOpt = Annotated[str, typer.Option(help="wind speed unit: ft/s, m/s, kt, mph, km/h")]
 
 
-def stderr_progress(fraction: float, message: str) -> None:
-    """Progress on stderr (stdout stays clean for --json)."""
-    typer.echo(f"\r[{100 * fraction:5.1f} %] {message:60.60s}", err=True, nl=fraction >= 1.0)
+class _StderrProgress:
+    """Progress on stderr (stdout stays clean for --json): one line redrawn on a terminal; in a log
+    or a pipe, a line per step (a new message, or 10 % further), not a line full of carriage
+    returns."""
+
+    def __init__(self) -> None:
+        self._last: tuple[float, str] | None = None
+
+    def __call__(self, fraction: float, message: str) -> None:
+        if sys.stderr.isatty():
+            typer.echo(f"\r[{100 * fraction:5.1f} %] {message:60.60s}", err=True, nl=fraction >= 1.0)
+            return
+        last = self._last
+        new_step = last is None or message != last[1] or fraction < last[0]
+        if new_step or fraction >= min(last[0] + 0.1 - 1e-9, 1.0):  # type: ignore[index]
+            typer.echo(f"[{100 * fraction:5.1f} %] {message}", err=True)
+            self._last = (fraction, message)
+
+
+stderr_progress = _StderrProgress()
 
 
 def _read_table(path: str) -> CompensationTable:

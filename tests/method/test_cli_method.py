@@ -10,6 +10,7 @@ from typer.testing import CliRunner
 
 from app.cli import cli
 from app.cli import method as _registers  # noqa: F401
+from app.cli.method import _StderrProgress
 from app.core.units import FT
 from tests.conftest import TEST_VEHICLE_PATH
 
@@ -106,3 +107,17 @@ def test_errors_name_the_option(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "--table" in result.output
     result = runner.invoke(cli, ["table", "build", "--mode", "fancy", "--out", "x.json"])
     assert result.exit_code == 2 and "--mode" in result.output
+
+
+def test_progress_in_a_pipe_is_one_line_per_step(capsys: pytest.CaptureFixture[str]) -> None:
+    """Not a terminal (a log, CI, a pipe): a line per step, no carriage returns; repeats of the
+    same step are shown again only every 10 %."""
+    progress = _StderrProgress()
+    for k in range(101):
+        progress(k / 100, "gust runs" if k < 50 else "table rows")
+    progress(0.0, "a second task")
+    lines = capsys.readouterr().err.splitlines()
+    assert "\r" not in "".join(lines)
+    assert lines == ([f"[{p:5.1f} %] gust runs" for p in (0, 10, 20, 30, 40)]
+                     + [f"[{p:5.1f} %] table rows" for p in (50, 60, 70, 80, 90, 100)]
+                     + ["[  0.0 %] a second task"])
