@@ -16,6 +16,7 @@ The clients speak HTTP/1.1 on raw asyncio streams so that the load generator spe
 the machine's CPU as possible; the server and the clients share this machine's cores.
 
 Run: .venv/bin/python benchmarks/api.py [--clients 32] [--seconds 20] [--rate 500] [--api-processes CORES]
+                                        [--postgres [ADMIN_URL]]
 """
 
 from __future__ import annotations
@@ -32,6 +33,9 @@ import subprocess
 import sys
 import tempfile
 import time
+import uuid
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +44,7 @@ import yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 TOKEN = "benchmark-admin-token"
+POSTGRES_ADMIN_URL = "postgresql+psycopg://postgres@127.0.0.1:5432/postgres"
 _LENGTH = re.compile(rb"content-length:\s*(\d+)", re.IGNORECASE)
 
 
@@ -49,11 +54,14 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def start_server(data_dir: Path, port: int, api_processes: int) -> subprocess.Popen[bytes]:
+def start_server(data_dir: Path, port: int, api_processes: int,
+                 database_url: str | None = None) -> subprocess.Popen[bytes]:
     env = os.environ | {"WINDCOMP_DATA_DIR": str(data_dir), "WINDCOMP_ADMIN_TOKEN": TOKEN,
                         "WINDCOMP_LOAD_BUNDLED_VEHICLES": "false", "WINDCOMP_WORKERS": "1"}
     for key in ("WINDCOMP_DATABASE_URL", "WINDCOMP_DASK_SCHEDULER", "WINDCOMP_EXECUTOR"):
         env.pop(key, None)
+    if database_url is not None:
+        env["WINDCOMP_DATABASE_URL"] = database_url
     log = (data_dir / "server.log").open("wb")
     process = subprocess.Popen([sys.executable, "-c", "from app.cli import main; main()", "serve",
                                 "--host", "127.0.0.1", "--port", str(port),
@@ -91,6 +99,23 @@ def prepare(base: str) -> tuple[dict[str, object], str]:
     layers = [{"layer": k + 1, "speed_kt": 8.0 + 0.5 * k, "from_deg": (250.0 + 3 * k) % 360}
               for k in range(n_layers)]
     return {"table_id": table_id, "layers": layers, "note": "benchmark"}, operator
+
+
+@contextmanager
+def fresh_postgres_database(admin_url: str) -> Iterator[str]:
+    """The URL of a new, empty PostgreSQL database, dropped afterwards."""
+    from sqlalchemy import create_engine, text
+
+    admin = create_engine(admin_url, isolation_level="AUTOCOMMIT")
+    name = f"windcomp_bench_{uuid.uuid4().hex[:10]}"
+    with admin.connect() as conn:
+        conn.execute(text(f'CREATE DATABASE "{name}"'))
+    try:
+        yield admin_url.rsplit("/", 1)[0] + f"/{name}"
+    finally:
+        with admin.connect() as conn:
+            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        admin.dispose()
 
 
 def raw_request(port: int, token: str, body: dict[str, object]) -> bytes:
@@ -199,11 +224,15 @@ def main() -> None:
     parser.add_argument("--api-processes", type=int, default=os.cpu_count() or 1,
                         help="server processes sharing the port (windcomp serve --api-processes); "
                              "default: one per core, as a server that expects this load would run")
+    parser.add_argument("--postgres", nargs="?", const=POSTGRES_ADMIN_URL, default=None, metavar="ADMIN_URL",
+                        help="run the service on a fresh PostgreSQL database (created and dropped "
+                             f"through ADMIN_URL, default {POSTGRES_ADMIN_URL}) instead of SQLite")
     args = parser.parse_args()
 
-    with tempfile.TemporaryDirectory(prefix="windcomp-bench-") as folder:
+    with tempfile.TemporaryDirectory(prefix="windcomp-bench-") as folder, ExitStack() as stack:
+        database_url = stack.enter_context(fresh_postgres_database(args.postgres)) if args.postgres else None
         port = _free_port()
-        server = start_server(Path(folder), port, args.api_processes)
+        server = start_server(Path(folder), port, args.api_processes, database_url)
         try:
             body, token = prepare(f"http://127.0.0.1:{port}")
             request = raw_request(port, token, body)
@@ -217,7 +246,8 @@ def main() -> None:
                 what = ("as fast as answers come" if rate is None
                         else f"{rate:.0f} requests/s offered on a fixed schedule")
                 report(f"POST /api/compensations, {args.clients} clients on loopback, {elapsed:.1f} s, "
-                       f"{name} ({what}); {args.api_processes} API process(es)", latencies, statuses, elapsed,
+                       f"{name} ({what}); {args.api_processes} API process(es), "
+                       f"{'PostgreSQL' if database_url else 'SQLite'}", latencies, statuses, elapsed,
                        cpu_seconds(server.pid) - cpu_before)
         finally:
             os.killpg(server.pid, signal.SIGTERM)

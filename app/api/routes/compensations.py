@@ -129,16 +129,28 @@ async def create_compensation(body: CompensationCreate, principal: OperatorDep, 
     """Weighted wind (from `layers` or `sounding_id`, exactly one), the launcher setting read from the
     table, flags (wind above the table, settings outside the launcher's limits, a stale table), and
     with `direct` the direct solve against the same wind. Stored in the launch log."""
-    # This is the route a countdown calls most. The common case (typed layers, a table already in
-    # memory, the embedded SQLite file, whose reads never wait in WAL mode) is a fraction of a
-    # millisecond of CPU-bound work, so it runs right here: a hop to a worker thread would cost
-    # more than it saves. What can wait (PostgreSQL round trips, a sounding to read, a direct
-    # solve) goes to a thread. The entry is written by the launch log's own thread either way.
-    quick = (body.layers is not None and not body.direct and body.table_id in state.table_cache
-             and state.engine.dialect.name == "sqlite")
-    entry = compute(body, principal, state) if quick else await run_in_threadpool(compute, body, principal,
-                                                                                  state)
+    # This is the route a countdown calls most. The common case (typed layers, the table and the
+    # vehicle's newest version in memory) is a fraction of a millisecond of CPU-bound work, so it
+    # runs right here: a hop to a worker thread would cost more than it saves. What has to read
+    # the database (a PostgreSQL round trip, a sounding, a direct solve) goes to a thread. The
+    # entry is written by the launch log either way, which never waits on the event loop.
+    if _in_memory(body, state):
+        entry = compute(body, principal, state)
+    else:
+        entry = await run_in_threadpool(compute, body, principal, state)
     return _created(await state.launch_log.add(entry))
+
+
+def _in_memory(body: CompensationCreate, state: AppState) -> bool:
+    """Whether compute() can answer without waiting for the database: SQLite reads never wait
+    (WAL), so a table in memory is enough there; elsewhere the newest version must be too."""
+    stored = state.table_cache.get(body.table_id)
+    if body.layers is None or body.direct or stored is None:
+        return False
+    if state.engine.dialect.name == "sqlite":
+        return True
+    cached = state.newest_version_cache.get(stored.vehicle)
+    return cached is not None and cached[1] > time.monotonic()
 
 
 def compute(body: CompensationCreate, principal: Principal, state: AppState) -> dict[str, Any]:
