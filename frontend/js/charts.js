@@ -150,7 +150,9 @@ export function weightingChart(el, layers, { heightUnit, speedUnit, profile } = 
 }
 
 /** A set of x-y curves in one panel. series: [{label, x[], y[], dash?, mode?}]. */
-export function lineChart(el, series, { title, x, y, xlog = false, ylog = false, markers = null, shapes = [] } = {}) {
+// equalScale: one km on the y axis as long as one on the x axis (a ground track, a map)
+export function lineChart(el, series, { title, x, y, xlog = false, ylog = false, markers = null, shapes = [],
+                                        equalScale = false } = {}) {
   const traces = series.map((s, i) => ({
     x: s.x, y: s.y, name: s.label, mode: s.mode || "lines",
     line: { color: s.colour || COLOURS[i % COLOURS.length], width: 2, dash: s.dash || "solid" },
@@ -159,7 +161,7 @@ export function lineChart(el, series, { title, x, y, xlog = false, ylog = false,
   if (markers) traces.push(...markers);
   const layout = base(title, {
     xaxis: axis(x, xlog ? { type: "log" } : {}),
-    yaxis: axis(y, ylog ? { type: "log" } : {}),
+    yaxis: axis(y, { ...(ylog ? { type: "log" } : {}), ...(equalScale ? { scaleanchor: "x", scaleratio: 1 } : {}) }),
     legend: { orientation: "v", x: 1.02, y: 1, xanchor: "left" },
     margin: { l: 70, r: 10, t: 48, b: 56 },
     shapes,

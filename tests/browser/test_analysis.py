@@ -109,6 +109,10 @@ def test_check_a_setting_through_a_design_wind(console) -> None:
     trajectory = answer.json()["result"]["trajectory"]
     drawn = page.evaluate("() => document.querySelector('#chart-trajectory').data[0].y.length")
     assert drawn == len(trajectory["time_s"])
+    # the ground track is a map: a km north as long as a km east
+    scale = page.evaluate("() => { const a = document.querySelector('#chart-ground-track')._fullLayout;"
+                          " return [a.yaxis.scaleanchor, a.yaxis.scaleratio]; }")
+    assert scale == ["x", 1]
     console.shot("analysis-check")
 
 

@@ -85,7 +85,7 @@ function showCheck(result, traj, answer) {
     lineChart(traj.side, [{ label: "altitude", x: t.time_s, y: km(t.altitude_m) }],
       { title: "Altitude against time", x: "time after launch (s)", y: "altitude above the launcher (km)" });
     lineChart(traj.ground, [{ label: "ground track", x: km(t.east_m), y: km(t.north_m) }],
-      { title: "Ground track", x: "east of the launcher (km)", y: "north of the launcher (km)" });
+      { title: "Ground track", x: "east of the launcher (km)", y: "north of the launcher (km)", equalScale: true });
   } else {
     placeholder(traj.side, "The service returned no trajectory with this check: the errors at t_e above are the check.");
   }
