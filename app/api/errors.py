@@ -6,10 +6,12 @@
     NotFoundError                    404 {"detail": "table 7 not found"}
     ConflictError                    409 {"detail": "..."}
     LaunchLogClosedError             503 {"detail": "..."} (the service is stopping: try again)
+    OperationalError (SQLAlchemy)    503 {"detail": "..."} (the database is locked or unreachable)
 """
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 from fastapi import FastAPI, Request, status
@@ -17,10 +19,13 @@ from fastapi.encoders import jsonable_encoder
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import ValidationError
+from sqlalchemy.exc import OperationalError
 
 from app.api.launch_log import LaunchLogClosedError
 from app.db.repositories import ConflictError, NotFoundError
 from app.errors import ComputationError, InputError
+
+log = logging.getLogger("windcomp")
 
 
 def _field_of(loc: tuple[Any, ...] | list[Any]) -> str:
@@ -68,6 +73,14 @@ async def _stopping(_request: Request, exc: Exception) -> JSONResponse:
                         headers={"Retry-After": "5"})
 
 
+async def _database_unavailable(_request: Request, exc: Exception) -> JSONResponse:
+    # a lock held past the busy timeout, a database server gone: nothing of this request was stored
+    log.warning("database unavailable: %s", exc)
+    return JSONResponse({"detail": "the database is locked or unreachable; nothing of this request "
+                                   "was stored: try again"},
+                        status_code=status.HTTP_503_SERVICE_UNAVAILABLE, headers={"Retry-After": "5"})
+
+
 def install_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(InputError, _input_error)
     app.add_exception_handler(RequestValidationError, _validation_error)
@@ -76,3 +89,4 @@ def install_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(NotFoundError, _not_found)
     app.add_exception_handler(ConflictError, _conflict)
     app.add_exception_handler(LaunchLogClosedError, _stopping)
+    app.add_exception_handler(OperationalError, _database_unavailable)

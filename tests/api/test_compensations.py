@@ -11,9 +11,11 @@ from typing import Any
 import numpy as np
 import pytest
 from sqlalchemy import text
+from sqlalchemy.exc import OperationalError
 
 from app.core.units import KT
 from app.core.wind import LayerWinds
+from app.db.repositories import compensations
 from app.method import CompensationTable, weigh_layers
 
 
@@ -195,3 +197,20 @@ def test_a_service_that_is_stopping_answers_503_and_stores_nothing(table_api: tu
     r = api.post("/api/compensations", role="operator", json=body)
     assert r.status_code == 503 and r.headers["Retry-After"] == "5" and "stopping" in r.json()["detail"]
     assert len(api.get("/api/compensations", role="viewer").json()) == 1
+
+
+def test_a_database_that_stays_locked_answers_503_and_stores_nothing(
+        table_api: tuple[Any, int], monkeypatch: pytest.MonkeyPatch) -> None:
+    """A write that cannot get the database (a lock held past the busy timeout, a server gone)
+    is a 503 that says nothing was stored, not a 500."""
+    api, table_id = table_api
+    body = {"table_id": table_id, "layers": _layers(_table(api, table_id), 5.0, 200.0)}
+
+    def locked(*_args: Any, **_kwargs: Any) -> Any:
+        raise OperationalError("INSERT INTO compensations ...", {}, Exception("database is locked"))
+
+    monkeypatch.setattr(compensations, "add_many", locked)
+    r = api.post("/api/compensations", role="operator", json=body)
+    assert r.status_code == 503 and "nothing of this request was stored" in r.json()["detail"]
+    monkeypatch.undo()
+    assert api.get("/api/compensations", role="viewer").json() == []
