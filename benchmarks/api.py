@@ -33,14 +33,14 @@ import subprocess
 import sys
 import tempfile
 import time
-import uuid
-from collections.abc import Iterator
-from contextlib import ExitStack, contextmanager
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
 import httpx
 import yaml
+
+from app.db.scratch import admin_engine, scratch_database
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 TOKEN = "benchmark-admin-token"
@@ -99,23 +99,6 @@ def prepare(base: str) -> tuple[dict[str, object], str]:
     layers = [{"layer": k + 1, "speed_kt": 8.0 + 0.5 * k, "from_deg": (250.0 + 3 * k) % 360}
               for k in range(n_layers)]
     return {"table_id": table_id, "layers": layers, "note": "benchmark"}, operator
-
-
-@contextmanager
-def fresh_postgres_database(admin_url: str) -> Iterator[str]:
-    """The URL of a new, empty PostgreSQL database, dropped afterwards."""
-    from sqlalchemy import create_engine, text
-
-    admin = create_engine(admin_url, isolation_level="AUTOCOMMIT")
-    name = f"windcomp_bench_{uuid.uuid4().hex[:10]}"
-    with admin.connect() as conn:
-        conn.execute(text(f'CREATE DATABASE "{name}"'))
-    try:
-        yield admin_url.rsplit("/", 1)[0] + f"/{name}"
-    finally:
-        with admin.connect() as conn:
-            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
-        admin.dispose()
 
 
 def raw_request(port: int, token: str, body: dict[str, object]) -> bytes:
@@ -230,7 +213,11 @@ def main() -> None:
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="windcomp-bench-") as folder, ExitStack() as stack:
-        database_url = stack.enter_context(fresh_postgres_database(args.postgres)) if args.postgres else None
+        database_url = None
+        if args.postgres:
+            admin = admin_engine(args.postgres)
+            stack.callback(admin.dispose)
+            database_url = stack.enter_context(scratch_database(admin, prefix="windcomp_bench"))
         port = _free_port()
         server = start_server(Path(folder), port, args.api_processes, database_url)
         try:

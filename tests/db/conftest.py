@@ -5,23 +5,23 @@ reachable server the PostgreSQL runs skip, unless WINDCOMP_REQUIRE_POSTGRES=1 (C
 from __future__ import annotations
 
 import os
-import uuid
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from sqlalchemy import Engine, create_engine, text
+from sqlalchemy import Engine, text
 from sqlalchemy.orm import Session, sessionmaker
 
 from app.db.engine import make_engine, make_sessionmaker
 from app.db.migrate import upgrade_to_head
+from app.db.scratch import admin_engine, scratch_database
 
 POSTGRES_ADMIN_URL = os.environ.get("WINDCOMP_TEST_POSTGRES_URL",
                                     "postgresql+psycopg://postgres@127.0.0.1:5432/postgres")
 
 
 def _postgres_or_skip() -> Engine:
-    admin = create_engine(POSTGRES_ADMIN_URL, isolation_level="AUTOCOMMIT")
+    admin = admin_engine(POSTGRES_ADMIN_URL)
     try:
         with admin.connect() as conn:
             conn.execute(text("SELECT 1"))
@@ -38,14 +38,10 @@ def _postgres_or_skip() -> Engine:
 def postgres_url() -> Iterator[str]:
     """The URL of a fresh, empty PostgreSQL database, dropped after the test."""
     admin = _postgres_or_skip()
-    name = f"windcomp_test_{uuid.uuid4().hex[:12]}"
-    with admin.connect() as conn:
-        conn.execute(text(f'CREATE DATABASE "{name}"'))
     try:
-        yield POSTGRES_ADMIN_URL.rsplit("/", 1)[0] + f"/{name}"
+        with scratch_database(admin, prefix="windcomp_test") as url:
+            yield url
     finally:
-        with admin.connect() as conn:
-            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
         admin.dispose()
 
 
