@@ -81,6 +81,13 @@ class LaunchLogWriter:
         self._thread = threading.Thread(target=self._run, name="windcomp-launch-log", daemon=True)
         self._thread.start()
 
+    def health(self) -> dict[str, Any]:
+        """status (ok, or stopped: compensations are refused), entries waiting for the thread,
+        transactions written on the event loop, checkpoints."""
+        running = self._thread.is_alive() and not self._closing
+        return {"status": "ok" if running else "stopped", "waiting": self._queue.qsize(),
+                "written_on_loop": self.quick_batches, "checkpoints": self.checkpoints}
+
     def submit(self, entry: dict[str, Any]) -> Future[CompensationRecord]:
         """Queue an entry (the keyword arguments of compensations.add_many's entries); the future
         holds the stored row once it is committed, or the error that prevented it."""

@@ -36,6 +36,8 @@ class HealthPublic(BaseModel):
     database: DatabaseHealth
     worker_pool: dict[str, Any] = Field(description="kind (process|dask|inline), status, workers, and "
                                                     "recovers_jobs (this process leads job recovery)")
+    launch_log: dict[str, Any] = Field(description="status (ok|stopped), waiting (entries queued for the "
+                                                   "writer thread), written_on_loop, checkpoints")
 
 
 class MePublic(BaseModel):

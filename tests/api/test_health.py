@@ -17,6 +17,14 @@ def test_health_reports_database_and_pool_without_a_token(api: Any) -> None:
     assert body["database"] == {"status": "ok", "kind": "sqlite", "revision": "0001", "detail": None}
     assert body["worker_pool"]["kind"] == "inline"
     assert body["worker_pool"]["status"] == "ok"
+    assert body["launch_log"] == {"status": "ok", "waiting": 0, "written_on_loop": 0, "checkpoints": 0}
+
+
+def test_health_is_degraded_when_the_launch_log_has_stopped(api: Any) -> None:
+    """Without its writer no compensation can be answered: health must say so."""
+    api.state.launch_log.close()
+    body = api.get("/api/health", role=None).json()
+    assert body["status"] == "degraded" and body["launch_log"]["status"] == "stopped"
 
 
 def test_me_names_the_caller(api: Any) -> None:

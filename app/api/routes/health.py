@@ -13,7 +13,8 @@ router = APIRouter(prefix="/api", tags=["health"])
 
 @router.get("/health", response_model=HealthPublic)
 def health(state: StateDep) -> HealthPublic:
-    """Is the service up: the database answers and the worker pool has workers."""
+    """Is the service up: the database answers, the worker pool has workers and the launch log
+    is written (without it no compensation can be answered)."""
     kind = state.engine.dialect.name
     try:
         revision = current_revision(state.engine)
@@ -21,9 +22,10 @@ def health(state: StateDep) -> HealthPublic:
     except Exception as exc:  # reporting the failure is the point of this route
         database = DatabaseHealth(status="unreachable", kind=kind, detail=str(exc)[:300])
     pool = state.runner.executor.health() | {"recovers_jobs": state.leader.held}
-    ok = database.status == "ok" and pool.get("status") == "ok"
+    launch_log = state.launch_log.health()
+    ok = database.status == "ok" and pool.get("status") == "ok" and launch_log["status"] == "ok"
     return HealthPublic(status="ok" if ok else "degraded", version="0.1.0", database=database,
-                        worker_pool=pool)
+                        worker_pool=pool, launch_log=launch_log)
 
 
 @router.get("/me", response_model=MePublic, tags=["tokens"])
