@@ -13,7 +13,9 @@ thread and the loop take turns at the GIL). When the write would have to wait (a
 is writing; a job's progress, a migration), or on PostgreSQL, where every statement is a network
 round trip, the entries go to the writer thread, which waits for the locks in the kernel while the
 loop goes on serving. An entry that cannot be written fails on its own: a failed batch is retried
-there one entry at a time.
+there one entry at a time. Commits on the loop never checkpoint SQLite's write-ahead log (copying
+it into the database file takes milliseconds, fsync included, and stalled every request in the
+process): the thread does, every CHECKPOINT_EVERY_ENTRIES entries.
 """
 
 from __future__ import annotations
