@@ -29,6 +29,7 @@ from app.api.launch_log import LaunchLogWriter
 from app.api.routes import ROUTERS
 from app.api.state import AppState
 from app.config import Settings
+from app.core import grid_lookup
 from app.db.bootstrap import ensure_admin_token, load_bundled_vehicles
 from app.db.engine import WriteLock, make_engine, make_sessionmaker, session_scope
 from app.db.migrate import upgrade_to_head
@@ -79,6 +80,7 @@ def start_state(settings: Settings) -> AppState:
     """Open the database (migrated, bootstrapped) and start the executor and the job runner; the
     leader process (see app.jobs.leader) also recovers unfinished jobs and watches for stalled ones."""
     engine = prepare_database(settings)
+    grid_lookup.warm_up()  # the compensation route's compiled lookup, before the first request
     url = settings.resolved_database_url()
     sessions = make_sessionmaker(engine)
     runner = JobRunner(make_executor(settings), sessions, url, recovery=settings.recovery,

@@ -21,6 +21,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from app.core.grid_lookup import speed_direction_lookup
 from app.errors import InputError
 from app.method.nominal import Nominal
 from app.method.sensitivity import Layers, Sensitivity
@@ -86,48 +87,29 @@ class TableRow:
 
 @dataclass(frozen=True)
 class _DirectionGrids:
-    """All rows' direction grids in one array, for interpolating every row in one pass.
+    """All rows' direction grids in one array, laid out for app.core.grid_lookup: each row's grid
+    padded by one point either side across 0/360 deg, its values beside it."""
 
-    Each row's grid is padded by one point either side across 0/360 deg (so linear interpolation
-    on it is np.interp(..., period=360)) and shifted by ROW_SPACING_DEG times its row number, so
-    that one searchsorted finds the interval in every row at once; the lookup is the busiest call
-    of the service, and per-row numpy calls dominated it.
-    """
-
-    x_deg: np.ndarray  # (total,) padded, shifted grids of all rows, increasing
+    x_deg: np.ndarray  # (total,) the padded grids of all rows, one after the other
     values: np.ndarray  # (3, total) elevation, azimuth offset, not-ok indicator (1.0 where not ok)
-    shift_deg: np.ndarray  # (m,) each row's shift
     first: np.ndarray  # (m,) index of each row's first point in x_deg
     last_interval: np.ndarray  # (m,) index of each row's last interval's left point
-
-    ROW_SPACING_DEG = 1000.0  # > the 720 deg a padded row spans
 
     @classmethod
     def of(cls, rows: list[TableRow]) -> _DirectionGrids:
         xs, values, first, last = [], [], [], []
         start = 0
-        for r, row in enumerate(rows):
+        for row in rows:
             x = np.asarray(row.relative_direction_deg, float)
             v = np.vstack([row.elevation_deg, row.azimuth_offset_deg,
                            (row.status != STATUS_OK).astype(float)])
-            xs.append(np.concatenate([[x[-1] - 360.0], x, [x[0] + 360.0]]) + r * cls.ROW_SPACING_DEG)
+            xs.append(np.concatenate([[x[-1] - 360.0], x, [x[0] + 360.0]]))
             values.append(np.hstack([v[:, -1:], v, v[:, :1]]))
             first.append(start)
             last.append(start + x.size)
             start += x.size + 2
-        return cls(np.concatenate(xs), np.hstack(values), np.arange(len(rows)) * cls.ROW_SPACING_DEG,
-                   np.array(first), np.array(last))
-
-    def interpolate(self, rel_deg: np.ndarray) -> np.ndarray:
-        """(3, m, N) elevation, azimuth offset and not-ok indicator of every row at (N,)
-        relative directions in [0, 360]."""
-        q = rel_deg[None, :] + self.shift_deg[:, None]
-        k = np.searchsorted(self.x_deg, q, side="right") - 1
-        # minimum/maximum rather than np.clip: clip costs several times more on small arrays
-        k = np.minimum(np.maximum(k, self.first[:, None]), self.last_interval[:, None])
-        x0, x1 = self.x_deg[k], self.x_deg[k + 1]
-        v0, v1 = self.values[:, k], self.values[:, k + 1]
-        return v0 + (q - x0) / (x1 - x0) * (v1 - v0)
+        return cls(np.concatenate(xs), np.ascontiguousarray(np.hstack(values)),
+                   np.array(first, np.int64), np.array(last, np.int64))
 
 
 def _json_floats(values: np.ndarray) -> list[float | None]:
@@ -209,21 +191,14 @@ class CompensationTable:
         """Vectorised lookup over (N,) winds. Returns (N,) arrays: elevation, azimuth, azimuth
         offset, relative direction (deg), a neighbour-not-solved mask and an above-table mask."""
         lam = self.nominal.azimuth_deg if firing_azimuth_deg is None else float(firing_azimuth_deg)
-        speed = np.asarray(speed_m_s, float)
-        rel = np.mod(lam - np.asarray(from_deg, float), 360.0)
-        m = self.speeds_m_s.size
-        # (3, m + 1, N): elevation, azimuth offset and not-ok indicator at V = 0 (the nominal)
-        # and at each design speed; one array so that each step below is one numpy call
-        rows = np.empty((3, m + 1, rel.size))
-        rows[:, 0] = [[self.nominal.elevation_deg], [0.0], [0.0]]
-        rows[:, 1:] = self._direction_grids.interpolate(rel)
-        grid = self._speed_grid
-        j = np.minimum(np.maximum(np.searchsorted(grid, speed, side="right") - 1, 0), m - 1)
-        w = (speed - grid[j]) / (grid[j + 1] - grid[j])  # > 1 above the table: extrapolation
-        cols = np.arange(rel.size)
-        lower, upper = rows[:, j, cols], rows[:, j + 1, cols]
-        el, off = lower[:2] + w * (upper[:2] - lower[:2])
-        bad = (lower[2] > 0) & (w < 1) | (upper[2] > 0) & (w > 0)
+        speed, rel = (np.ascontiguousarray(a).ravel() for a in np.broadcast_arrays(
+            np.asarray(speed_m_s, float), np.mod(lam - np.asarray(from_deg, float), 360.0)))
+        grids = self._direction_grids
+        out = np.empty((3, rel.size))
+        speed_direction_lookup(self._speed_grid, np.array([self.nominal.elevation_deg, 0.0, 0.0]),
+                               grids.x_deg, grids.values, grids.first, grids.last_interval, speed, rel,
+                               out)
+        el, off, bad = out[0], out[1], out[2] > 0
         above = speed > self.speeds_m_s[-1] * (1 + 1e-9)
         return el, np.mod(lam + off, 360.0), off, rel, bad, above
 
