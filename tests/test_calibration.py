@@ -25,7 +25,7 @@ from app.cli import cli
 from app.core.flight import simulate
 from app.core.vehicle import Vehicle
 from app.errors import InputError
-from app.method.runs import parse_runs
+from app.method.runs import parse_runs, read_runs_file
 
 # C_N and the cp position both set the restoring moment: fitting both makes a long, flat valley
 # that costs hundreds of evaluations, so the cp is recovered with the pitch damping instead
@@ -158,7 +158,7 @@ def test_calibrate_command_writes_the_vehicle_and_reports_before_and_after(
     assert not (tmp_path / "x.yaml").exists()
 
 
-def test_reproduce_table1_json_has_the_issue_s_keys(reference_dir: Path) -> None:
+def test_reproduce_table1_json_reports_the_flown_angles_and_their_rms(reference_dir: Path) -> None:
 
     result = CliRunner().invoke(cli, ["reproduce", "table1", "--json", "--runs",
                                       str(reference_dir / "shotput_table1.csv")])
@@ -172,3 +172,14 @@ def test_reproduce_table1_json_has_the_issue_s_keys(reference_dir: Path) -> None
     assert (row["run"], row["paper_gamma_p_deg"], row["paper_gamma_y_prime_deg"]) == (26, 62.7, -17.6)
     diffs = [r["sim_gamma_p_deg"] - r["paper_gamma_p_deg"] for r in data["runs"]]
     assert data["rms_gamma_p_deg"] == pytest.approx(float(np.sqrt(np.mean(np.square(diffs)))))
+    # the simulated angles are flown, not copied: run 26 flown here on its own, by hand from the
+    # table's row (62.7 deg is the note's; psi_w = 0 is a head wind: from the firing azimuth)
+    runs = read_runs_file(reference_dir / "shotput_table1.csv")
+    i = int(np.flatnonzero(runs.run == 26)[0])
+    shotput = load_vehicle("shotput")
+    azimuth = shotput.nominal.azimuth_deg
+    wind = shotput.design_wind(float(runs.profile_m_s[i]), float(azimuth - runs.psi_w_deg[i]))
+    alone = simulate(shotput, float(runs.elevation_deg[i]), azimuth, wind, times_s=[shotput.t_e_s()])
+    assert row["sim_gamma_p_deg"] == pytest.approx(float(alone.gamma_p_deg[0, 0]), abs=1e-9)
+    assert row["sim_gamma_y_prime_deg"] == pytest.approx(float(alone.gamma_y_prime_deg[0, 0]), abs=1e-9)
+    assert row["sim_gamma_p_deg"] != row["paper_gamma_p_deg"]
