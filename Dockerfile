@@ -22,9 +22,10 @@ COPY alembic ./alembic
 COPY alembic.ini ./
 COPY vehicles ./vehicles
 COPY frontend ./frontend
-# Editable, so that the service finds alembic/, vehicles/ and frontend/ beside the package.
+# Editable, so that the service finds alembic/, vehicles/ and frontend/ beside the package. The
+# kernels are compiled here, into NUMBA_CACHE_DIR, so that no container compiles on its first job.
 RUN pip install --no-deps -e . \
-    && python -c "import app.core.flight" \
+    && python -m app.warmup \
     && chown -R windcomp:windcomp /var/cache/windcomp
 
 USER windcomp

@@ -53,3 +53,5 @@ def test_the_dockerfile_copies_what_exists_and_serves_where_compose_expects() ->
     assert cmd == 'CMD ["windcomp", "serve", "--host", "0.0.0.0", "--port", "8000"]'
     health = next(line for line in lines if line.startswith("HEALTHCHECK"))
     assert "http://127.0.0.1:8000/api/health" in health
+    # the kernels are compiled at build, not by the first job of each container
+    assert any(line.startswith("RUN ") and "python -m app.warmup" in line for line in lines)
