@@ -2,32 +2,22 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Callable
 from functools import wraps
 from typing import Any, TypeVar
 
-import numpy as np
 import typer
 
 from app.errors import WindcompError
+from app.jsontext import dumps
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 
-def _default(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
-
-
 def to_json(data: Any) -> str:
-    """JSON text with numpy values converted and NaN written as null."""
-    text = json.dumps(data, default=_default, indent=2, allow_nan=True)
-    return text.replace("NaN", "null")
+    """JSON text, indented, numpy values converted, NaN and infinities as null."""
+    return dumps(data, indent=True)
 
 
 def print_json(data: Any) -> None:

@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import json
-import math
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
-
-import orjson
 
 try:
     import fcntl
@@ -18,26 +14,7 @@ except ImportError:  # not on Windows: WriteLock is then a no-op
 from sqlalchemy import Engine, create_engine, event, text
 from sqlalchemy.orm import Session, sessionmaker
 
-
-def json_dumps(value: Any) -> str:
-    """JSON for the JSON columns, with NaN and infinities as null (PostgreSQL refuses them, and
-    no JSON reader understands them). orjson writes them so by itself, and writes the launch log's
-    entries (the busiest write) about fifteen times faster than the json module; what it refuses
-    (integers beyond 64 bits, keys that are not strings) goes the slow way."""
-    try:
-        return orjson.dumps(value).decode()
-    except TypeError:  # orjson.JSONEncodeError is a TypeError
-        return json.dumps(_finite(value), allow_nan=False)
-
-
-def _finite(value: Any) -> Any:
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(v) for v in value]
-    return value
+from app.jsontext import dumps as json_dumps  # the JSON columns' serializer (NaN as null)
 
 
 def make_engine(url: str, busy_timeout_s: float = 30.0, auto_checkpoint: bool = True,
