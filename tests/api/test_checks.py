@@ -83,3 +83,23 @@ def test_the_check_returns_the_trajectory_of_the_flown_setting(
     # calm air keeps the flight in its vertical plane; the cross wind takes it out of it
     assert max(abs(e) for e in calm_track["east_m"]) < 1e-6
     assert abs(t["east_m"][-1]) > 1.0
+
+
+def test_no_database_connection_is_held_while_the_check_job_is_awaited(
+        vehicle_api: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The route waits up to direct_wait_s for its job: it must not keep a connection meanwhile
+    (twenty such requests would empty PostgreSQL's pool)."""
+    runner = vehicle_api.state.runner
+    held: list[int] = []
+    wait = runner.wait
+
+    def recording_wait(*args: Any, **kwargs: Any) -> Any:
+        held.append(vehicle_api.state.engine.pool.checkedout())
+        return wait(*args, **kwargs)
+
+    monkeypatch.setattr(runner, "wait", recording_wait)
+    r = vehicle_api.post("/api/checks", role="operator", json={
+        "vehicle": "testrocket", "elevation_deg": 80.0, "azimuth_deg": 0.0, "wind_speed": 10,
+        "wind_from_deg": 0})
+    assert r.status_code == 200, r.text
+    assert held == [0]

@@ -214,3 +214,23 @@ def test_a_database_that_stays_locked_answers_503_and_stores_nothing(
     assert r.status_code == 503 and "nothing of this request was stored" in r.json()["detail"]
     monkeypatch.undo()
     assert api.get("/api/compensations", role="viewer").json() == []
+
+
+def test_no_database_connection_is_held_while_the_direct_solve_is_awaited(
+        table_api: tuple[Any, int], monkeypatch: pytest.MonkeyPatch) -> None:
+    api, table_id = table_api
+    runner = api.state.runner
+    held: list[int] = []
+    wait = runner.wait
+
+    def recording_wait(*args: Any, **kwargs: Any) -> Any:
+        held.append(api.state.engine.pool.checkedout())
+        return wait(*args, **kwargs)
+
+    monkeypatch.setattr(runner, "wait", recording_wait)
+    api.state.table_cache.clear()  # the table and the newest version are read from the database
+    api.state.newest_version_cache.clear()
+    body = {"table_id": table_id, "layers": _layers(_table(api, table_id), 5.0, 200.0), "direct": True}
+    r = api.post("/api/compensations", role="operator", json=body)
+    assert r.status_code == 201, r.text
+    assert r.json()["outputs"]["direct"]["status"] == "succeeded" and held == [0]

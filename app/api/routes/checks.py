@@ -49,6 +49,7 @@ def create_check(body: CheckCreate, response: Response, principal: OperatorDep, 
     params = {"vehicle_version_id": version.id, "elevation_deg": [body.elevation_deg],
               "azimuth_deg": [body.azimuth_deg], "winds": [wind], "older_method": body.older_method,
               "firing_azimuth_deg": body.firing_azimuth_deg, "trajectory_step_s": TRAJECTORY_STEP_S}
+    session.commit()  # hand the connection back before waiting up to direct_wait_s for the job
     job, reused = state.runner.request("check", params, principal.name)
     state.runner.wait(job.id, state.settings.direct_wait_s)
     with state.sessions() as fresh:

@@ -48,7 +48,9 @@ SessionFn = Callable[[], Session]
 
 def stored_table(state: AppState, session: SessionFn, table_id: int) -> StoredTable:
     def load() -> StoredTable:
-        row, version, _newest = tables.get(session(), table_id)
+        row, version, newest = tables.get(session(), table_id)
+        # the same query gave the vehicle's newest version: newest_version() need not ask again
+        state.newest_version_cache[version.name] = (newest, time.monotonic() + NEWEST_VERSION_TTL_S)
         return StoredTable(CompensationTable.from_dict(row.data), version.id, version.name, version.version)
 
     return state.cached(state.table_cache, table_id, load)
@@ -164,11 +166,11 @@ def compute(body: CompensationCreate, principal: Principal, state: AppState) -> 
                 opened.append(stack.enter_context(session_scope(state.sessions)))
             return opened[0]
 
-        return _compute(body, principal, state, session)
+        return _compute(body, principal, state, session, done_reading=stack.close)
 
 
 def _compute(body: CompensationCreate, principal: Principal, state: AppState,
-             session: SessionFn) -> dict[str, Any]:
+             session: SessionFn, done_reading: Callable[[], None]) -> dict[str, Any]:
     if (body.layers is None) == (body.sounding_id is None):
         raise InputError("layers", "both" if body.layers else "neither",
                          "exactly one of layers and sounding_id")
@@ -204,6 +206,7 @@ def _compute(body: CompensationCreate, principal: Principal, state: AppState,
     direct = None
     if body.direct:
         assert profile is not None
+        done_reading()  # hand the connection back before waiting up to direct_wait_s for the job
         direct = _direct(state, principal, stored, profile, table.nominal.toward(firing_azimuth),
                          (setting.launcher_elevation_deg, setting.launcher_azimuth_deg))
         if direct["status"] != "succeeded":
