@@ -4,7 +4,12 @@
 import { ApiError, api, get } from "./api.js";
 import { h } from "./dom.js";
 
-const FINISHED = ["succeeded", "failed", "cancelled"];
+export const FINISHED = ["succeeded", "failed", "cancelled"];
+
+/** A job's progress (0..1, may be missing) as a whole percentage, 0..100. */
+export function percent(fraction) {
+  return Math.round(Math.max(0, Math.min(1, Number(fraction) || 0)) * 100);
+}
 
 /** A progress bar element with set(fraction, message); shows the percentage in words too. */
 export function progressBar(id) {
@@ -17,10 +22,10 @@ export function progressBar(id) {
   return {
     element,
     set(fraction, text, status) {
-      const percent = Math.round(Math.max(0, Math.min(1, Number(fraction) || 0)) * 100);
-      bar.style.width = `${percent}%`;
-      pct.textContent = `${percent} %`;
-      track.setAttribute("aria-valuenow", String(percent));
+      const share = percent(fraction);
+      bar.style.width = `${share}%`;
+      pct.textContent = `${share} %`;
+      track.setAttribute("aria-valuenow", String(share));
       track.dataset.status = status || "";
       message.textContent = text || "";
     },

@@ -5,7 +5,7 @@
 import { api } from "../api.js";
 import { lineChart, placeholder } from "../charts.js";
 import { clearErrors, field, fill, h, num, showErrors, typed } from "../dom.js";
-import { followJob } from "../jobs.js";
+import { followJob, percent } from "../jobs.js";
 import { SPEED_UNITS } from "../units.js";
 
 // -- the check of a setting -----------------------------------------------------------------------
@@ -55,7 +55,7 @@ export function checkPanel(vehicles) {
       const accepted = await api("POST", "/api/checks", { json: body });
       // the answer comes at once when the job ends within the service's wait, else follow the job
       const answer = accepted.result ?? (await followJob(accepted.job_id, (job) => fill(result,
-        h("p", { class: "muted" }, `Flying… ${Math.round(100 * job.progress)} % ${job.message}`))).promise).result;
+        h("p", { class: "muted" }, `Flying… ${percent(job.progress)} % ${job.message ?? ""}`))).promise).result;
       showCheck(result, traj, answer);
     } catch (err) {
       fill(result);

@@ -8,12 +8,27 @@ import { heightIn, heightUnitFor, speedIn } from "../units.js";
 import { inUnit, state } from "./countdown-state.js";
 
 // -- showing the answer ----------------------------------------------------------------------
+// Why the answer no longer fits the entries (null: it does) lives in the state, not only in the
+// page: every redraw of the answer (a direct solve landing, its progress) must show it again.
 export function markOutdated(els, why = "the entries were changed after this computation") {
-  if (!state.result || els.answer.querySelector("#outdated")) return;
+  if (state.outdated) return;
+  state.outdated = why;
+  showOutdated(els);
+}
+
+function showOutdated(els) {
+  if (!state.result || !state.outdated || els.answer.querySelector("#outdated")) return;
   els.answer.classList.add("outdated");
-  const text = `NOT FOR THE CURRENT ENTRIES: ${why}. Compute again.`;
+  const text = `NOT FOR THE CURRENT ENTRIES: ${state.outdated}. Compute again.`;
   els.answer.querySelector(".answer")?.before(h("p", { class: "flag bad", id: "outdated" }, text));
   els.card.prepend(h("p", { class: "big" }, text)); // a printed card says so too
+}
+
+// The progress of a direct solve that outlasted its request: only the status line changes.
+export function showStatus(els, text) {
+  const line = els.answer.querySelector("#answer-status");
+  if (line) line.textContent = text;
+  else renderAnswer(els, text);
 }
 
 
@@ -52,6 +67,7 @@ export function renderAnswer(els, pending) {
   fill(els.answer, ...children);
   renderLaunchCard(els);
   drawCharts(els);
+  showOutdated(els);
 }
 
 // The check flies the setting through the measured sounding, or through the design profile of

@@ -6,6 +6,7 @@ import { speedIn } from "../units.js";
 export const state = {
   vehicles: [], tables: [], table: null, unit: "ft/s", source: "layers", sounding: null, result: null,
   grid: null,
+  outdated: null, // why the shown answer no longer fits the entries (countdown-answer.js markOutdated)
 };
 
 // The service answers in SI (m/s); speeds are shown in the operator's unit.

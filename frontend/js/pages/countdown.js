@@ -5,10 +5,10 @@
 import { ApiError, api, get } from "../api.js";
 import { banner, clearErrors, field, fill, h, num, put, showErrors, typed, when } from "../dom.js";
 import { LayerGrid } from "../grid.js";
-import { followJob } from "../jobs.js";
+import { FINISHED, followJob, percent } from "../jobs.js";
 import { can, session } from "../session.js";
 import { SPEED_UNITS, heightIn, heightUnitFor, listOf, suffix } from "../units.js";
-import { markOutdated, renderAnswer } from "./countdown-answer.js";
+import { markOutdated, renderAnswer, showStatus } from "./countdown-answer.js";
 import { renderSoundingBox } from "./countdown-sounding.js";
 import { state } from "./countdown-state.js";
 export async function render(main) {
@@ -201,24 +201,26 @@ async function compute(els) {
     return;
   }
   els.compute.disabled = true;
+  state.outdated = null; // the entries as they are now go to the service
   renderAnswer(els, "Computing…");
   try {
-    state.result = await api("POST", "/api/compensations", { json: requestBody(els) });
-    renderAnswer(els);
-    const direct = state.result.outputs?.direct;
-    if (direct?.job_id && !["succeeded", "failed", "cancelled"].includes(direct.status)) {
+    const result = await api("POST", "/api/compensations", { json: requestBody(els) });
+    state.result = result;
+    const direct = result.outputs?.direct;
+    if (direct?.job_id && !FINISHED.includes(direct.status)) {
       // the direct solve outlasted the request: follow its job and show it when it lands
       renderAnswer(els, "The direct solve is still running…");
-      const job = await followJob(direct.job_id, (j) => renderAnswer(els,
-        `Direct solve: ${Math.round((j.progress ?? 0) * 100)} % ${j.message ?? ""}`)).promise;
-      state.result.outputs.direct = {
+      const job = await followJob(direct.job_id, (j) => showStatus(els,
+        `Direct solve: ${percent(j.progress)} % ${j.message ?? ""}`)).promise;
+      if (state.result !== result) return; // computed again meanwhile: that answer stands
+      result.outputs.direct = {
         ...direct, status: job.status, solution: job.result, late: true,
         // the service's difference (solution minus the table's answer), carried by the job result
         difference_elevation_deg: job.result?.difference_elevation_deg,
         difference_azimuth_deg: job.result?.difference_azimuth_deg,
       };
-      renderAnswer(els);
     }
+    renderAnswer(els);
   } catch (err) {
     if (!state.result || err.status) state.result = null;
     renderAnswer(els);
