@@ -13,10 +13,16 @@ from typing import Any
 
 import yaml
 
+from app.config import REPO_ROOT
 from app.core.vehicle import Vehicle, parse_vehicle
 from app.errors import VehicleError
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+
+def reference_dir() -> Path:
+    """The shared reference data (Table I, vehicle facts, soundings): $WINDCOMP_SHARED/reference,
+    else ../shared/reference beside the repository."""
+    root = os.environ.get("WINDCOMP_SHARED")
+    return (Path(root) if root else REPO_ROOT.parent / "shared") / "reference"
 
 
 def vehicles_dir() -> Path:

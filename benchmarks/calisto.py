@@ -30,7 +30,6 @@ aft: x_from_nose = NOSE_TIP_Z_M - z.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -38,11 +37,11 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
+from app.catalog import reference_dir
 from app.core.vehicle import Vehicle, parse_vehicle
 from app.core.wind import WindProfile, components_from
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-DATA_DIR = Path(os.environ.get("WINDCOMP_SHARED", REPO_ROOT.parent / "shared")) / "reference" / "calisto"
+DATA_DIR = reference_dir() / "calisto"
 THRUST_FILE = "Cesaroni_M1670.eng"
 DRAG_FILE = "powerOffDragCurve.csv"  # the power-on curve is the same file, byte for byte
 

@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
-from app.catalog import load_vehicle
+from app.catalog import load_vehicle, reference_dir
 from app.core.vehicle import Vehicle
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 TEST_VEHICLE_PATH = REPO_ROOT / "tests" / "data" / "test_rocket.yaml"
-SHARED_REFERENCE = Path(os.environ.get("WINDCOMP_SHARED", REPO_ROOT.parent / "shared")) / "reference"
+SHARED_REFERENCE = reference_dir()
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -22,7 +21,7 @@ from app.calibration import (
     plausibility,
     rms_max,
 )
-from app.catalog import REPO_ROOT, load_vehicle
+from app.catalog import load_vehicle, reference_dir
 from app.cli import cli
 from app.cli.common import print_json, reports_errors
 from app.core.units import FT, LENGTH_UNITS, SPEED_UNITS
@@ -34,12 +33,6 @@ reproduce_cli = typer.Typer(help="Reproduce the note's published results.", no_a
 cli.add_typer(reproduce_cli, name="reproduce")
 
 TABLE1_NAME = "shotput_table1.csv"
-
-
-def reference_dir() -> Path:
-    """The shared reference data: $WINDCOMP_SHARED/reference, else ../shared/reference."""
-    root = os.environ.get("WINDCOMP_SHARED")
-    return (Path(root) if root else REPO_ROOT.parent / "shared") / "reference"
 
 
 def parse_share(text: str) -> SensitivityShare:

@@ -13,11 +13,11 @@ from typing import NamedTuple
 import numpy as np
 
 from app.core._jit import jit
+from app.core.units import G0
 
 R_AIR = 287.05287  # J/(kg K), ICAO
 GAMMA_AIR = 1.4
 EARTH_RADIUS_M = 6_356_766.0  # ICAO radius for geopotential altitude
-G0 = 9.80665
 
 # ICAO layers: base geopotential altitude (m), base temperature (K), lapse rate (K/m), base pressure (Pa)
 _H_BASE = np.array([0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0, 84_852.0])

@@ -27,6 +27,7 @@ import numpy as np
 
 from app.core._jit import jit
 from app.core.atmosphere import air_state
+from app.core.units import G0
 from app.core.vehicle import (
     AREA,
     C_A,
@@ -46,7 +47,6 @@ from app.core.wind import wind_at
 FLAG_MACH_ABOVE_TABLE = 1
 FLAG_TIME_BEYOND_TABLES = 2
 EARTH_RADIUS_M = 6_371_000.0
-G0 = 9.80665
 N_STATE = 13
 N_DIAG = 3  # Mach, total incidence (rad), dynamic pressure (Pa)
 
