@@ -16,18 +16,18 @@ from typing import Any
 
 import numpy as np
 
-from app.catalog import REPO_ROOT, load_vehicle, vehicles_dir
+from app.catalog import REPO_ROOT, load_vehicle, reference_dir, vehicles_dir
 from app.core.wind import LayerWinds, WindProfile
 from app.method import (
-    analyse_vehicle,
     build_exact_table,
     direct_solve,
+    nominal_flight,
     sensitivity_analysis,
     weigh_layers,
     weigh_profile,
 )
 
-SOUNDING = REPO_ROOT.parent / "shared" / "reference" / "soundings" / "sharppy_14061619.OAX"
+SOUNDING = reference_dir() / "soundings" / "sharppy_14061619.OAX"
 
 
 def best_of(repeat: int, func: Callable[[], Any]) -> tuple[float, Any]:
@@ -63,7 +63,7 @@ def main() -> None:
     n_alt = 48
     t, sens = best_of(args.repeat, lambda: sensitivity_analysis(vehicle, n_altitudes=n_alt))
     print(f"sensitivity, {n_alt} gust altitudes + nominal, one batch:    {t:8.3f} s  (target 0.5 s)")
-    analysis = analyse_vehicle(vehicle)
+    nominal = nominal_flight(vehicle, sens.t_e_s)  # the nominal analyse_vehicle would fly
     speeds = np.asarray(vehicle.wind_analysis.design_profile.speeds, float)
     t, table = best_of(args.repeat, lambda: build_exact_table(vehicle, refine_tol_deg=None))
     n_points = sum(r.relative_direction_deg.size for r in table.rows)
@@ -78,12 +78,12 @@ def main() -> None:
     weighted = weigh_profile(profile, table.layers, table.design_shape)
     start = table.lookup(weighted.speed_m_s, weighted.from_deg)
     t, sol = best_of(args.repeat, lambda: direct_solve(
-        vehicle, profile, analysis.nominal, atmosphere=atmosphere,
+        vehicle, profile, nominal, atmosphere=atmosphere,
         start_elevation_deg=start.launcher_elevation_deg,
         start_azimuth_deg=start.launcher_azimuth_deg))
     print(f"direct solve against {source}, from the table's answer: {t:8.3f} s  (target 0.2 s; "
           f"{sol.iterations} iterations, {sol.trajectories} trajectories, converged {sol.converged})")
-    t0, sol0 = best_of(args.repeat, lambda: direct_solve(vehicle, profile, analysis.nominal,
+    t0, sol0 = best_of(args.repeat, lambda: direct_solve(vehicle, profile, nominal,
                                                          atmosphere=atmosphere))
     print(f"  the same from the nominal setting:                        {t0:8.3f} s  "
           f"({sol0.iterations} iterations)")

@@ -84,6 +84,11 @@ class Sensitivity:
         """S(h) from the envelope: 1 below the lowest gust, interpolated in log h, 0 above."""
         return s_at(self.gust_altitude_m, self.s_envelope, altitude_m)
 
+    def weight_between(self, bottom_m: np.ndarray, top_m: np.ndarray) -> np.ndarray:
+        """The share of the sensitivity between two heights, S(bottom) - S(top): a fixed-altitude
+        layer's weight (S is 1 at and below the lowest gust, the launcher included)."""
+        return self.s_at(bottom_m) - self.s_at(top_m)
+
     def share_below(self, altitude_m: float) -> float:
         """1 - S(h): the share of the total wind effect that comes from the air below h."""
         return float(1.0 - self.s_at(altitude_m))
@@ -143,9 +148,7 @@ def fixed_altitude_layers(sensitivity: Sensitivity, boundaries_m: np.ndarray) ->
     b = np.asarray(boundaries_m, dtype=float)
     if b.ndim != 1 or b.size < 2 or np.any(np.diff(b) <= 0) or b[0] < 0:
         raise InputError("layer boundaries", b.tolist(), "two or more increasing heights >= 0 m")
-    s_b = sensitivity.s_at(b)
-    s_b[b <= 0] = 1.0
-    return Layers(b[:-1].copy(), b[1:].copy(), s_b[:-1] - s_b[1:], "fixed")
+    return Layers(b[:-1].copy(), b[1:].copy(), sensitivity.weight_between(b[:-1], b[1:]), "fixed")
 
 
 def gust_winds(heights_m: np.ndarray, gust_speed_m_s: float,

@@ -236,9 +236,7 @@ def weigh_layers(layer_winds: LayerWinds, layers: Layers, shape: DesignShape,
     if sensitivity is None:
         raise InputError("layers", "bounds differ from the table's layers",
                          "the table's layers, or a table that carries the sensitivity curve")
-    s_b, s_t = sensitivity.s_at(bottom), sensitivity.s_at(top)
-    s_b[bottom <= 0] = 1.0
-    own = Layers(bottom, top, s_b - s_t, "fixed")
+    own = Layers(bottom, top, sensitivity.weight_between(bottom, top), "fixed")
     return _combine(own, speed, direction, shape, [])
 
 
