@@ -85,8 +85,3 @@ def load_vehicle(name_or_path: str | Path) -> Vehicle:
     if not path.is_file():
         raise VehicleError("vehicle", str(name_or_path), "an existing vehicle file")
     return read_vehicle_text(path.read_text(), source=str(path))
-
-
-def dump_vehicle(vehicle: Vehicle) -> str:
-    """The vehicle as YAML (SI)."""
-    return yaml.safe_dump(json.loads(vehicle.model_dump_json()), sort_keys=False, width=100)

@@ -60,8 +60,3 @@ def gamma_y_prime_from_ground_deg(gamma_y: np.ndarray | float,
     """Eq. Y the other way: in-plane yaw from the ground-track yaw."""
     return np.degrees(np.arcsin(np.sin(np.radians(gamma_y)) * np.cos(np.radians(gamma_p))))
 
-
-def psi_w_deg(launcher_azimuth_deg: np.ndarray | float,
-              wind_from_deg: np.ndarray | float) -> np.ndarray:
-    """Wind relative to the line of fire, alpha - theta_w in (-180, 180]: 0 head, 180 tail."""
-    return wrap_deg(np.asarray(launcher_azimuth_deg) - np.asarray(wind_from_deg))

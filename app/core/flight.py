@@ -11,7 +11,7 @@ every trajectory.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -65,7 +65,6 @@ class FlightResult:
     diag: np.ndarray  # (n, K, 3)
     info: np.ndarray  # (n, 6)
     integrator: str = "fast"
-    _cache: dict[str, np.ndarray] = field(default_factory=dict, repr=False, compare=False)
 
     def __len__(self) -> int:
         return int(self.elevation_deg.size)
@@ -176,7 +175,6 @@ def _as_batch(winds: WindProfile | Sequence[WindProfile] | WindBatch | None, n: 
         out.north_m_s = batch.north_m_s[idx]
         out.east_m_s = batch.east_m_s[idx]
         out.count = batch.count[idx]
-        out.reaches_top = batch.reaches_top[idx]
         return out
     raise InputError("winds", f"{len(batch)} profiles", f"1 or {n} profiles, one per trajectory")
 

@@ -78,11 +78,6 @@ class WindProfile:
         return cls(np.asarray(altitude_m, dtype=float), north, east, label)
 
     @classmethod
-    def constant(cls, speed_m_s: float, from_deg: float) -> WindProfile:
-        north, east = components_from(np.full(2, speed_m_s), np.full(2, from_deg))
-        return cls(np.array([0.0, TOP_OF_MODEL_M]), north, east, f"constant {speed_m_s} m/s")
-
-    @classmethod
     def design(cls, surface_speed_m_s: float, from_deg: float, shape_altitude_m: np.ndarray,
                shape_factor: np.ndarray, cut_altitude_m: float) -> WindProfile:
         """A design profile: one direction, speed surface_speed * s(h), zero above cut_altitude_m.
@@ -140,15 +135,6 @@ def design_shape_nodes(shape_altitude_m: np.ndarray, shape_factor: np.ndarray,
     return np.append(alt_in, cut_altitude_m), np.append(factor_in, max(top, 0.0))
 
 
-def design_shape_at(shape_altitude_m: np.ndarray, shape_factor: np.ndarray,
-                    altitude_m: np.ndarray | float, cut_altitude_m: float) -> np.ndarray:
-    """s(h) of a design shape below the cut (linear, last slope extrapolated); 0 above the cut."""
-    alt, factor = design_shape_nodes(shape_altitude_m, shape_factor, cut_altitude_m)
-    h = np.asarray(altitude_m, dtype=float)
-    s = np.interp(h, alt, factor)
-    return np.where(h > cut_altitude_m, 0.0, s)
-
-
 def components_from(speed_m_s: np.ndarray, from_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """North and east components of the air's velocity for a wind blowing FROM from_deg."""
     theta = np.radians(from_deg)
@@ -166,7 +152,7 @@ class WindBatch:
     """Several profiles packed into padded arrays for the compiled kernels.
 
     altitude_m, north_m_s, east_m_s: (n, k_max); count: (n,) levels in use; padding repeats the
-    top level. `reaches_top`: (n,) whether the profile is defined to TOP_OF_MODEL_M.
+    top level.
     """
 
     def __init__(self, profiles: Sequence[WindProfile]):
@@ -185,7 +171,6 @@ class WindBatch:
                                    (self.east_m_s, p.east_m_s)):
                 target[i, :k] = source
                 target[i, k:] = source[-1]
-        self.reaches_top = self.altitude_m[:, -1] >= TOP_OF_MODEL_M
 
     def __len__(self) -> int:
         return int(self.count.size)

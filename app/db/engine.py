@@ -118,8 +118,3 @@ def session_scope(factory: sessionmaker[Session]) -> Iterator[Session]:
         raise
     finally:
         session.close()
-
-
-def database_kind(engine: Engine) -> str:
-    """'sqlite' or 'postgresql' (the dialect name)."""
-    return engine.dialect.name

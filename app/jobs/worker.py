@@ -37,10 +37,6 @@ def worker_sessions(database_url: str) -> sessionmaker[Session]:
     return factory
 
 
-class Superseded(Exception):  # noqa: N818 - a signal, not an error
-    """This attempt no longer owns the job (cancelled, or started again after a restart)."""
-
-
 @dataclass
 class JobContext:
     """What a task gets besides its parameters: sessions, and the two callbacks of app.method."""
@@ -96,7 +92,7 @@ def run_job(database_url: str, job_id: str, attempt: int) -> str:
         task = TASKS[kind]
         result = task(context, params)
         status, message = "succeeded", "done"
-    except (CancelledError, Superseded):
+    except CancelledError:
         return "cancelled"  # the job row already says cancelled (or belongs to a newer attempt)
     except InputError as exc:
         message = str(exc)

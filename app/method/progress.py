@@ -44,6 +44,3 @@ class Reporter:
         return Reporter(self.progress, self.should_cancel, self.start + start * span,
                         self.start + end * span)
 
-
-#: the name app/jobs first used; the same class
-Cancelled = CancelledError

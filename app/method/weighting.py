@@ -26,7 +26,6 @@ from app.core.wind import (
     LayerWinds,
     WindProfile,
     components_from,
-    design_shape_at,
     design_shape_nodes,
     speed_direction,
 )
@@ -52,9 +51,6 @@ class DesignShape:
         cut = dp.cut_altitude if dp.cut_altitude is not None else h_e_m
         return cls(np.asarray(dp.altitude, float), np.asarray(dp.factor, float),
                    TOP_OF_MODEL_M if cut is None else float(cut))
-
-    def at(self, altitude_m: np.ndarray | float) -> np.ndarray:
-        return design_shape_at(self.altitude_m, self.factor, altitude_m, self.cut_altitude_m)
 
     def mean_over(self, bottom_m: np.ndarray, top_m: np.ndarray) -> np.ndarray:
         """(n,) mean of s(h) over each band [bottom, top] (exact: s is piecewise linear)."""

@@ -36,8 +36,6 @@ from app.soundings.columns import (
 from app.soundings.model import Sounding
 from app.soundings.text import SourceText, number
 
-_META_KEYS = ("station", "time", "launcher_elevation_m")
-
 
 def header_and_rows(src: SourceText) -> tuple[int, list[str], str | None, dict[str, str]]:
     """(index of the header line, all lines, delimiter, '# key: value' metadata)."""

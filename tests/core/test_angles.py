@@ -31,8 +31,5 @@ def test_yaw_signs_and_track_azimuth() -> None:
     assert angles.gamma_y_deg(np.array([1.0, -0.01, 0.0]), 0.0) < 0
 
 
-def test_psi_w_wraps() -> None:
-    assert angles.psi_w_deg(90.0, 270.0) == pytest.approx(180.0)
-    assert angles.psi_w_deg(90.0, 0.0) == pytest.approx(90.0)  # wind from the left of an east shot
-    assert angles.psi_w_deg(10.0, 350.0) == pytest.approx(20.0)
+def test_wrap_deg_puts_180_in_the_upper_half() -> None:
     assert angles.wrap_deg(-180.0) == pytest.approx(180.0)
