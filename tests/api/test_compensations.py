@@ -13,7 +13,6 @@ import pytest
 from sqlalchemy import text
 from sqlalchemy.exc import OperationalError
 
-from app.core.units import KT
 from app.core.wind import LayerWinds
 from app.db.repositories import compensations
 from app.method import CompensationTable, weigh_layers
@@ -57,7 +56,7 @@ def test_layers_give_the_methods_weighted_wind_and_setting_and_are_logged(table_
 def test_speed_units_are_converted(table_api: tuple[Any, int]) -> None:
     api, table_id = table_api
     table = _table(api, table_id)
-    in_kt = [{"layer": x["layer"], "speed_kt": x["speed_m_s"] / KT, "from_deg": x["from_deg"]}
+    in_kt = [{"layer": x["layer"], "speed_kt": x["speed_m_s"] / (1852 / 3600), "from_deg": x["from_deg"]}
              for x in _layers(table, 5.0, 90.0)]
     a = api.post("/api/compensations", role="operator", json={"table_id": table_id, "layers": in_kt}).json()
     b = api.post("/api/compensations", role="operator",

@@ -77,11 +77,15 @@ def test_type_the_layer_winds_of_a_day_and_read_the_setting(console, table_id: i
     assert _readout(page, "elevation") == pytest.approx(elevation, abs=0.0051)
     assert _readout(page, "azimuth") == pytest.approx(azimuth, abs=0.0051)
     page.wait_for_selector("#chart-weighting[data-drawn='true']")
-    assert page.locator("#flags .flag").count() >= 1
     # the computation is in the launch log, with the winds as typed, in ft/s
     entry_id = int(re.search(r"entry #(\d+)", page.inner_text("#logged")).group(1))
     with console.service.client("viewer") as client:
         entry = client.get(f"/api/compensations/{entry_id}").json()
+    # every warning the service gave is listed, and "No flags" only when it gave none
+    shown = page.inner_text("#flags")
+    assert all(w in shown for w in entry["outputs"]["warnings"])
+    quiet = not entry["outputs"]["flags"] and not entry["outputs"]["warnings"]
+    assert ("No flags" in shown) == quiet
     assert [layer["speed_ft_s"] for layer in entry["inputs"]["layers"]] == DAY_SPEED_FT_S
     assert [layer["from_deg"] for layer in entry["inputs"]["layers"]] == DAY_FROM_DEG
     assert entry["created_by"] == "operator-1"

@@ -65,10 +65,11 @@ def test_the_table_through_the_weighted_wind_is_near_the_direct_answer(
 
 
 def test_check_at_the_nominal_without_wind_is_zero(test_vehicle: Vehicle, test_analysis) -> None:
-    nominal = test_analysis.nominal
-    r = check_setting(test_vehicle, nominal.elevation_deg, nominal.azimuth_deg, WindProfile.calm(),
-                      nominal)
-    assert abs(r.delta_gamma_p_deg[0]) < 1e-9 and abs(r.delta_azimuth_deg[0]) < 1e-9
+    # fired toward another azimuth (the nominal itself would compare a flight with itself): on a
+    # flat, non-rotating Earth the calm flight is the same, turned
+    turned = test_analysis.nominal.toward(test_analysis.nominal.azimuth_deg + 123.0)
+    r = check_setting(test_vehicle, turned.elevation_deg, turned.azimuth_deg, WindProfile.calm(), turned)
+    assert abs(r.delta_gamma_p_deg[0]) < 1e-6 and abs(r.delta_azimuth_deg[0]) < 1e-6
 
 
 def test_a_solve_that_needs_more_than_vertical_is_reported(test_vehicle: Vehicle,

@@ -49,12 +49,8 @@ def test_the_table_is_complete_and_marks_nothing_on_this_vehicle(exact_table) ->
         assert np.max(np.diff(row.relative_direction_deg)) <= 5 + 1e-9
         assert np.max(np.abs(row.residual_gamma_p_deg)) <= 0.01
         assert np.max(np.abs(row.residual_azimuth_deg)) <= 0.01
-    # mirror symmetry: rel and 360 - rel have the same elevation and opposite offsets
-    row = exact_table.rows[-1]
-    x = row.relative_direction_deg
-    i, j = int(np.flatnonzero(np.isclose(x, 45))[0]), int(np.flatnonzero(np.isclose(x, 315))[0])
-    assert row.elevation_deg[i] == row.elevation_deg[j]
-    assert row.azimuth_offset_deg[i] == -row.azimuth_offset_deg[j]
+    # (the half above 180 deg is the mirror of the half below: that it is right is checked by
+    # flying it, in test_every_converged_point_flies_to_the_target)
 
 
 def test_out_of_limit_points_are_marked_not_clipped(test_vehicle: Vehicle) -> None:

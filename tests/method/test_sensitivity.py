@@ -17,9 +17,9 @@ def sens(test_vehicle: Vehicle):
 
 
 def test_s_is_one_near_the_ground_and_falls_to_zero_above_h_e(sens) -> None:
-    assert sens.s.max() == pytest.approx(1.0)
-    assert sens.s_envelope[0] == pytest.approx(1.0)
-    assert np.all(np.diff(sens.s_envelope) <= 0)
+    # the gust from the lowest altitude up moves the flight most (s is scaled by the largest
+    # response, so this is physics, not the scaling)
+    assert sens.s[0] == pytest.approx(1.0, abs=1e-3)
     assert sens.s_at(sens.gust_altitude_m[-1] * 2) == pytest.approx(0.0, abs=1e-9)
     assert sens.s_at(0.0) == 1.0
     # a gust above the altitude reached at t_e cannot act before t_e

@@ -55,7 +55,7 @@ def test_damaged_copies_never_crash(soundings_dir: Path, name: str, plan: list) 
     try:
         s = read_sounding(text.encode(), filename=name)
     except SoundingError as err:
-        assert str(err)
+        assert err.line is None or err.line >= 1  # a line it names is a real, 1-based line
         return
     assert s.wind_level_count >= 1
     s.wind_profile()

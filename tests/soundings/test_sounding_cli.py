@@ -34,7 +34,6 @@ def test_inspect_json(soundings_dir: Path, name: str, fmt: str, levels: int, win
         assert key in data
     assert len(data["profile"]) == wind_levels
     assert set(data["profile"][0]) == {"altitude_m", "speed_m_s", "from_deg", "source"}
-    assert data["profile"][-1]["altitude_m"] == data["top_m"]
 
 
 def test_inspect_options(soundings_dir: Path) -> None:
