@@ -29,6 +29,7 @@ from app.method import (
     check_older_method,
     check_setting,
     compare_tables,
+    design_cut_m,
     direct_solve,
     layer_profile,
     read_runs_csv,
@@ -381,10 +382,7 @@ def check_command(
         profile, atmosphere, flags = _sounding(sounding, v.launcher_msl if launcher_elevation_m
                                                is None else launcher_elevation_m)
     elif wind_speed is not None and wind_from is not None:
-        cut = None
-        if v.wind_analysis.design_profile.cut_altitude is None:  # the tables cut it at h_e
-            cut = sensitivity_analysis(v).h_e_m
-        profile = v.design_wind(speed_to_m_s(wind_speed, units), wind_from, cut)
+        profile = v.design_wind(speed_to_m_s(wind_speed, units), wind_from, design_cut_m(v))
     else:
         raise InputError("--sounding/--wind-speed", None, "--sounding, or --wind-speed and "
                          "--wind-from")

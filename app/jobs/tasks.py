@@ -31,7 +31,7 @@ from app.method import (
     direct_solve,
     read_runs_csv,
 )
-from app.method.analysis import vehicle_nominal
+from app.method.analysis import design_cut_m, vehicle_nominal
 
 
 def load_vehicle_version(context: JobContext, vehicle_version_id: int) -> Vehicle:
@@ -94,8 +94,9 @@ def direct_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
 
 def _winds(vehicle: Vehicle, specs: list[dict[str, Any]]) -> list[WindProfile]:
     """Job wind specs: a profile dict, or {"design_speed_m_s", "from_deg"} for the vehicle's design
-    profile of that surface speed (cut where the vehicle's design profile is cut)."""
-    return [vehicle.design_wind(float(w["design_speed_m_s"]), float(w["from_deg"]))
+    profile of that surface speed, cut where its tables cut it (app.method.design_cut_m)."""
+    cut = design_cut_m(vehicle) if any("design_speed_m_s" in w for w in specs) else None
+    return [vehicle.design_wind(float(w["design_speed_m_s"]), float(w["from_deg"]), cut)
             if "design_speed_m_s" in w else profile_from_dict(w) for w in specs]
 
 

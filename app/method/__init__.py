@@ -40,7 +40,7 @@ Public API (stable: the jobs, the API and the CLI call these):
       the older method (compensation equal and opposite to the deviations at the nominal)
 """
 
-from app.method.analysis import VehicleAnalysis, analyse_vehicle, vehicle_nominal
+from app.method.analysis import VehicleAnalysis, analyse_vehicle, design_cut_m, vehicle_nominal
 from app.method.check import CheckResult, check_older_method, check_setting, dispersion_angle_setting
 from app.method.compare import TableComparison, compare_tables
 from app.method.direct import DirectSolution, direct_solve
@@ -87,6 +87,7 @@ __all__ = [
     "check_older_method",
     "check_setting",
     "compare_tables",
+    "design_cut_m",
     "direct_solve",
     "dispersion_angle_setting",
     "fixed_altitude_layers",

@@ -51,6 +51,14 @@ def analyse_vehicle(vehicle: Vehicle, *, t_e_s: float | None = None,
     return VehicleAnalysis(vehicle, nominal, sens, DesignShape.from_vehicle(vehicle, sens.h_e_m))
 
 
+def design_cut_m(vehicle: Vehicle) -> float:
+    """Where the design profiles the vehicle's tables are built for are cut: its cut_altitude,
+    else h_e (from the sensitivity analysis, run only then), as DesignShape.from_vehicle has it.
+    A check or a direct solve through "the design profile of V" must fly that same profile."""
+    cut = vehicle.wind_analysis.design_profile.cut_altitude
+    return float(cut) if cut is not None else sensitivity_analysis(vehicle).h_e_m
+
+
 def vehicle_nominal(vehicle: Vehicle, *, t_e_s: float | None = None,
                     firing_azimuth_deg: float | None = None,
                     atmosphere: AtmosphereTable | None = None) -> Nominal:
