@@ -31,8 +31,7 @@ def merge_tower(balloon: Sounding, tower: Sounding) -> Sounding:
         raise SoundingError("tower.launcher_elevation_m", tower.launcher_elevation_m,
                             f"the balloon's launcher elevation ({balloon.launcher_elevation_m:g} m): both "
                             "must be heights above the same launcher")
-    t_alt = tower.altitude_m[tower.has_wind]
-    tower_top = float(t_alt[-1])
+    tower_top = tower.top_m
     if not balloon.top_m > tower_top:
         raise SoundingError("tower", f"top {tower_top:g} m", f"a tower below the balloon's top wind "
                             f"({balloon.top_m:g} m), or nothing of the balloon remains")
@@ -78,13 +77,9 @@ def merge_tower(balloon: Sounding, tower: Sounding) -> Sounding:
 
 def _seam_warning(balloon: Sounding, tower: Sounding, tower_top: float) -> list[str]:
     """A jump in the wind where tower and balloon meet: a sign of a misaligned height or a bad level."""
-    b = balloon.has_wind
     t = tower.has_wind
-    bn, be = components_from(balloon.speed_m_s[b], balloon.from_deg[b])
+    north, east = balloon.wind_profile().components_at(tower_top)
     tn, te = components_from(tower.speed_m_s[t][-1:], tower.from_deg[t][-1:])
-    alt = balloon.altitude_m[b]
-    north = np.interp(tower_top, alt, bn)
-    east = np.interp(tower_top, alt, be)
     jump = float(np.hypot(north - tn[0], east - te[0]))
     if jump > SEAM_JUMP_M_S:
         return [f"the wind jumps by {jump:.1f} m/s between the tower's top ({tower_top:g} m) and the balloon "
