@@ -5,6 +5,9 @@ const FONT = { family: "DejaVu Sans, Arial, sans-serif", size: 15, color: "#1114
 const COLOURS = ["#0b4f9c", "#c2410c", "#1d6b2f", "#7c3aed", "#a3161a", "#0e7490", "#854d0e", "#be185d"];
 const CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 
+import { num } from "./dom.js";
+import { speedIn } from "./units.js";
+
 function plotly() {
   if (!window.Plotly) throw new Error("plotly.js is not loaded (the service serves it at /vendor/plotly.min.js)");
   return window.Plotly;
@@ -52,6 +55,23 @@ export function placeholder(el, text) {
  * north), one curve per design speed. curves: [{label, direction_deg[], elevation_deg[],
  * azimuth_deg[]}]; point: {direction_deg, elevation_deg, azimuth_deg, label} or null.
  */
+/**
+ * Figure 12 of a stored table (GET /api/tables/{id} data): elevation and azimuth offset against the
+ * direction relative to the firing azimuth, one curve per design speed (labelled in `unit`),
+ * optionally the operating point {direction_deg, elevation_deg, azimuth_deg, label}.
+ */
+export function tableChart(el, data, unit, { point = null, firingAzimuthDeg = data.nominal?.azimuth_deg ?? null } = {}) {
+  const curves = (data.rows ?? []).map((row, i) => ({
+    label: `${num(speedIn(data.speeds_m_s[i], unit), 0)} ${unit}`,
+    direction_deg: row.relative_direction_deg, elevation_deg: row.elevation_deg, azimuth_deg: row.azimuth_offset_deg,
+  }));
+  return compensationChart(el, curves, point, {
+    title: "",
+    xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)", y2Title: "azimuth offset (deg)",
+    firingAzimuthDeg,
+  });
+}
+
 export function compensationChart(el, curves, point, {
   title = "Launcher setting against wind direction", xTitle = "wind from (deg true)", yTitle = "elevation (deg)",
   y2Title = "azimuth (deg true)", firingAzimuthDeg = null,

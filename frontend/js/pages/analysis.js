@@ -4,7 +4,7 @@
 // setting through a wind (Figure 15) with its trajectory. All numbers come from the service.
 
 import { ApiError, api, get } from "../api.js";
-import { COLOURS, compensationChart, lineChart } from "../charts.js";
+import { COLOURS, lineChart, tableChart } from "../charts.js";
 import { banner, clearErrors, field, fill, h, num, put, showErrors, typed, when } from "../dom.js";
 import { cancelJob, followJob, progressBar } from "../jobs.js";
 import { checkPanel } from "./analysis-check.js";
@@ -216,7 +216,7 @@ async function showTable(detail, id) {
       h("div", { class: "charts" }, els.runsHead, els.runsElevation, els.runsPitch, els.runsYaw,
         els.pitchOver, els.compElevation, els.elevationMap, els.psiElevation, els.psiYaw)) : null,
     data.mode === "exact" ? h("section", { class: "panel" }, h("h2", {}, "Exact mode: residuals at t_e"), els.residuals) : null);
-  drawFig12(els.fig12, data, unit);
+  tableChart(els.fig12, data, unit);
   if (sens) drawSensitivity(els.sens, sens);
   if ((data.runs ?? []).length) drawRuns(els, data.runs, nominal, await paperCurves(t.id, els.curvesNote));
   if (data.mode === "exact") drawResiduals(els.residuals, data, unit);
@@ -235,18 +235,6 @@ function layersTable(layers) {
 
 function countUnsolved(data) {
   return (data.rows ?? []).reduce((n, r) => n + r.status.filter((s) => s !== "ok").length, 0);
-}
-
-function drawFig12(el, data, unit) {
-  const curves = (data.rows ?? []).map((row, i) => ({
-    label: `${num(speedIn(data.speeds_m_s[i], unit), 0)} ${unit}`,
-    direction_deg: row.relative_direction_deg, elevation_deg: row.elevation_deg, azimuth_deg: row.azimuth_offset_deg,
-  }));
-  return compensationChart(el, curves, null, {
-    title: "",
-    xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)", y2Title: "azimuth offset (deg)",
-    firingAzimuthDeg: data.nominal?.azimuth_deg ?? null,
-  });
 }
 
 function drawSensitivity(el, sens) {

@@ -1,10 +1,10 @@
 // The countdown's answer: the readouts in large type, the flags in words, the direct solve beside
 // the table's answer, the two charts and the printable launch card. Only what the service returned.
 
-import { compensationChart, placeholder, weightingChart } from "../charts.js";
+import { placeholder, tableChart, weightingChart } from "../charts.js";
 import { fill, h, num, when } from "../dom.js";
 import { can } from "../session.js";
-import { heightIn, heightUnitFor, speedIn } from "../units.js";
+import { heightIn, heightUnitFor } from "../units.js";
 import { inUnit, state } from "./countdown-state.js";
 
 // -- showing the answer ----------------------------------------------------------------------
@@ -137,19 +137,11 @@ function drawCharts(els) {
   const data = state.table?.data;
   const out = state.result?.outputs;
   if (data?.rows) {
-    const curves = data.rows.map((row, i) => ({
-      label: `${num(speedIn(data.speeds_m_s[i], state.unit), 0)} ${state.unit}`,
-      direction_deg: row.relative_direction_deg, elevation_deg: row.elevation_deg, azimuth_deg: row.azimuth_offset_deg,
-    }));
     const s = out?.setting;
     const point = s ? { direction_deg: s.relative_wind_direction_deg, elevation_deg: s.launcher_elevation_deg,
       azimuth_deg: s.azimuth_offset_deg, label: "this wind" } : null;
-    compensationChart(els.fig12, curves, point, {
-      title: "",
-      xTitle: "wind direction relative to the firing azimuth, Λ − θw (deg)",
-      y2Title: "azimuth offset (deg)",
-      firingAzimuthDeg: out?.firing_azimuth_deg ?? data.nominal?.azimuth_deg ?? null,
-    });
+    tableChart(els.fig12, data, state.unit,
+      { point, firingAzimuthDeg: out?.firing_azimuth_deg ?? data.nominal?.azimuth_deg ?? null });
   } else {
     placeholder(els.fig12, "No table chosen.");
   }
