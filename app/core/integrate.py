@@ -144,6 +144,10 @@ def fly_one(tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: n
         out_state[i_out, :] = y
         out_diag[i_out, :] = diag
         i_out += 1
+    # f(t, y) evaluated at an output time goes into k[0]; the next pass would evaluate exactly the
+    # same (same t, y, table interval), so it takes that one (a history has hundreds of outputs)
+    k0_ready = False
+    k0_flags = 0
     while status == STATUS_OK and i_out < n_out:
         # the next stop: the earlier of the next table node and the next output time
         while i_bp < bp.shape[0] and bp[i_bp] <= t:
@@ -152,8 +156,12 @@ def fly_one(tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: n
         if i_bp < bp.shape[0] and bp[i_bp] < t_stop:
             t_stop = bp[i_bp]
         it = time_interval(tt[0], t)
-        flags |= derivative(t, y, on_rail, it,tt, mach_grid, eta_grid, aero, damping, params,
-            atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[0], diag)
+        if k0_ready:
+            flags |= k0_flags
+            k0_ready = False
+        else:
+            flags |= derivative(t, y, on_rail, it,tt, mach_grid, eta_grid, aero, damping, params,
+                atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[0], diag)
         while t < t_stop and status == STATUS_OK:
             if steps >= max_steps:
                 status = STATUS_STEPS
@@ -234,8 +242,9 @@ def fly_one(tt: np.ndarray, mach_grid: np.ndarray, eta_grid: np.ndarray, aero: n
             break
         if t >= out_times[i_out]:
             it_out = time_interval(tt[0], t)
-            derivative(t, y, on_rail, it_out,tt, mach_grid, eta_grid, aero, damping, params,
-                atm_grid, atm_table, w_alt, w_n, w_e, w_count, tmp, diag)
+            k0_flags = derivative(t, y, on_rail, it_out,tt, mach_grid, eta_grid, aero, damping, params,
+                atm_grid, atm_table, w_alt, w_n, w_e, w_count, k[0], diag)
+            k0_ready = True
             out_state[i_out, :] = y
             out_diag[i_out, :] = diag
             i_out += 1
