@@ -29,7 +29,7 @@ from app.method import (
     check_older_method,
     check_setting,
     direct_solve,
-    read_runs_csv,
+    runs_from_text,
 )
 from app.method.analysis import design_cut_m, vehicle_nominal
 
@@ -55,7 +55,7 @@ def table_task(context: JobContext, params: dict[str, Any]) -> dict[str, Any]:
     vehicle = load_vehicle_version(context, params["vehicle_version_id"])
     callbacks = {"progress": context.progress, "should_cancel": context.should_cancel}
     if params["mode"] == "paper":
-        runs = read_runs_csv(params["runs_csv"]) if params.get("runs_csv") else None
+        runs = runs_from_text(params["runs_csv"]) if params.get("runs_csv") else None
         table = build_paper_table(vehicle, runs=runs, t_e_s=params.get("t_e_s"),
                                   direction_step_deg=params["direction_step_deg"],
                                   refine_tol_deg=params["refine_tol_deg"], **callbacks)

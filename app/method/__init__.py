@@ -47,7 +47,14 @@ from app.method.direct import DirectSolution, direct_solve
 from app.method.exact_table import build_exact_table
 from app.method.nominal import Nominal, nominal_flight
 from app.method.paper_figures import paper_figures
-from app.method.paper_table import PaperCurves, Runs, build_paper_table, read_runs_csv, simulate_runs
+from app.method.paper_table import (
+    PaperCurves,
+    Runs,
+    build_paper_table,
+    read_runs_csv,
+    runs_from_text,
+    simulate_runs,
+)
 from app.method.progress import CancelFn, CancelledError, ProgressFn
 from app.method.sensitivity import Layers, Sensitivity, fixed_altitude_layers, sensitivity_analysis
 from app.method.table import FLAG_TEXT, STATUS_NAMES, CompensationTable, Setting, TableRow
@@ -95,6 +102,7 @@ __all__ = [
     "nominal_flight",
     "paper_figures",
     "read_runs_csv",
+    "runs_from_text",
     "sensitivity_analysis",
     "simulate_runs",
     "vehicle_nominal",

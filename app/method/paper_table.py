@@ -33,7 +33,7 @@ from app.method.interpolate import pchip, psi_curve
 from app.method.nominal import Nominal
 from app.method.progress import CancelFn, ProgressFn, Reporter
 from app.method.refine import HalfRow, refine_rows
-from app.method.runs import parse_runs, read_runs_file
+from app.method.runs import parse_runs
 from app.method.table import STATUS_OUTSIDE_LIMITS, CompensationTable, TableRow, mirrored_row
 
 RUN_COLUMNS = ("launch_elevation_deg", "psi_w_deg", "gamma_p_te_deg", "gamma_y_prime_te_deg")
@@ -68,18 +68,17 @@ class Runs:
                    cols["gamma_y_prime_te_deg"], source)
 
 
-def read_runs_csv(path_or_text: str | Path) -> Runs:
-    """Read a runs CSV shaped like the note's Table I (a path, or the CSV text itself).
+def read_runs_csv(path: str | Path) -> Runs:
+    """Read a runs file shaped like the note's Table I."""
+    if not Path(path).is_file():
+        raise InputError("--from-runs", str(path), "an existing CSV file of runs")
+    return runs_from_text(Path(path).read_text(), source=str(path))
 
-    The note's mode needs both targets of every run, so blanks are refused here.
-    """
-    text = str(path_or_text)
-    if "\n" in text:
-        run_set = parse_runs(text)
-    else:
-        if not Path(text).is_file():
-            raise InputError("--from-runs", text, "an existing CSV file of runs")
-        run_set = read_runs_file(text)
+
+def runs_from_text(text: str, source: str = "runs") -> Runs:
+    """Runs from the text of a CSV shaped like the note's Table I (a request's runs_csv: never
+    taken for a path). The note's mode needs both targets of every run, so blanks are refused."""
+    run_set = parse_runs(text, source=source)
     for name, values in (("gamma_p_te_deg", run_set.gamma_p_deg),
                          ("gamma_y_prime_te_deg", run_set.gamma_y_prime_deg)):
         blank = np.flatnonzero(~np.isfinite(values))
@@ -87,7 +86,7 @@ def read_runs_csv(path_or_text: str | Path) -> Runs:
             raise InputError(f"runs row {blank[0] + 1} {name}", "blank",
                              "a number: the note's mode needs both angles of every run")
     return Runs(run_set.elevation_deg, run_set.psi_w_deg, run_set.profile_m_s,
-                run_set.gamma_p_deg, run_set.gamma_y_prime_deg, text if "\n" not in text else "runs")
+                run_set.gamma_p_deg, run_set.gamma_y_prime_deg, source)
 
 
 class PaperCurves:

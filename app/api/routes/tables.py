@@ -40,8 +40,7 @@ def table_params(body: TableCreate, vehicle_version_id: int) -> dict[str, Any]:
             raise InputError("speeds_m_s", body.speeds_m_s, "speeds only in exact mode (the paper mode "
                              "uses the vehicle's design profile speeds)")
         if body.runs_csv is not None:
-            # read_runs_csv takes text with line breaks as the CSV itself (never as a server path)
-            params["runs_csv"] = body.runs_csv if "\n" in body.runs_csv else body.runs_csv + "\n"
+            params["runs_csv"] = body.runs_csv  # the CSV's text (the job never takes it for a path)
     return params
 
 
