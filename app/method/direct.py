@@ -19,7 +19,7 @@ from app.core.wind import WindProfile
 from app.method.newton import solve_settings
 from app.method.nominal import Nominal
 from app.method.progress import CancelFn, ProgressFn
-from app.method.table import azimuth_within
+from app.method.table import azimuth_within, elevation_within
 
 
 @dataclass(frozen=True)
@@ -85,7 +85,7 @@ def direct_solve(vehicle: Vehicle, wind_profile: WindProfile, nominal: Nominal, 
                                           "domain" if res.failed[0] else "iteration limit reached"))
     el, az = float(res.elevation_deg[0]), float(res.azimuth_deg[0])
     lo, hi = vehicle.launcher.elevation_limits_deg
-    if not lo <= el <= hi:
+    if not elevation_within(el, (lo, hi)):
         flags.append(f"elevation_outside_limits: {el:.2f} deg, the launcher allows {lo:g}..{hi:g}")
     alo, ahi = vehicle.launcher.azimuth_limits_deg
     if not azimuth_within(az, (alo, ahi)):

@@ -33,6 +33,7 @@ from app.method.table import (
     CompensationTable,
     TableRow,
     azimuth_within,
+    elevation_within,
     mirrored_row,
 )
 
@@ -54,8 +55,7 @@ def _solve_points(analysis: VehicleAnalysis, speed_m_s: np.ndarray, rel_deg: np.
     status = np.where(res.converged, STATUS_OK,
                       np.where(res.failed, STATUS_FAILED, STATUS_NOT_CONVERGED))
     la = v.launcher
-    lo, hi = la.elevation_limits_deg
-    outside = (res.elevation_deg < lo - 1e-9) | (res.elevation_deg > hi + 1e-9)
+    outside = ~elevation_within(res.elevation_deg, la.elevation_limits_deg)
     outside |= ~azimuth_within(res.azimuth_deg, la.azimuth_limits_deg)
     status = np.where((status == STATUS_OK) & outside, STATUS_OUTSIDE_LIMITS, status)
     return {"values": np.c_[res.elevation_deg, off], "status": status.astype(int),

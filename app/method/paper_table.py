@@ -34,7 +34,13 @@ from app.method.nominal import Nominal
 from app.method.progress import CancelFn, ProgressFn, Reporter
 from app.method.refine import HalfRow, refine_rows
 from app.method.runs import parse_runs
-from app.method.table import STATUS_OUTSIDE_LIMITS, CompensationTable, TableRow, mirrored_row
+from app.method.table import (
+    STATUS_OUTSIDE_LIMITS,
+    CompensationTable,
+    TableRow,
+    elevation_within,
+    mirrored_row,
+)
 
 RUN_COLUMNS = ("launch_elevation_deg", "psi_w_deg", "gamma_p_te_deg", "gamma_y_prime_te_deg")
 
@@ -334,8 +340,7 @@ def build_paper_table(vehicle: Vehicle | None = None, *, runs: Runs | None = Non
     for h in halves:
         status = h.status.copy()
         if limits:
-            lo, hi = limits["elevation_limits_deg"]
-            status[(h.values[:, 0] < lo) | (h.values[:, 0] > hi)] = STATUS_OUTSIDE_LIMITS
+            status[~elevation_within(h.values[:, 0], limits["elevation_limits_deg"])] = STATUS_OUTSIDE_LIMITS
         rows.append(mirrored_row(TableRow(h.rel_deg, h.values[:, 0], h.values[:, 1], status)))
     lo_e, hi_e = curves.elevation_range
     if any(np.any((r.elevation_deg < lo_e) | (r.elevation_deg > hi_e)) for r in rows):

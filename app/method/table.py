@@ -177,9 +177,9 @@ class CompensationTable:
         flags = []
         if above[0]:
             flags.append("wind_above_table")
-        if self.elevation_limits_deg is not None and not _within(el[0], self.elevation_limits_deg):
+        if self.elevation_limits_deg is not None and not elevation_within(el[0], self.elevation_limits_deg):
             flags.append("elevation_outside_limits")
-        if self.azimuth_limits_deg is not None and not _within_azimuth(az[0], self.azimuth_limits_deg):
+        if self.azimuth_limits_deg is not None and not azimuth_within(az[0], self.azimuth_limits_deg):
             flags.append("azimuth_outside_limits")
         if bad[0]:
             flags.append("near_unsolved_point")
@@ -276,8 +276,11 @@ def _pair(value: Any) -> tuple[float, float] | None:
     return None if value is None else (float(value[0]), float(value[1]))
 
 
-def _within(value: float, limits: tuple[float, float]) -> bool:
-    return limits[0] - 1e-9 <= value <= limits[1] + 1e-9
+def elevation_within(elevation_deg: np.ndarray | float, limits: tuple[float, float]) -> np.ndarray:
+    """Whether elevations lie within the launcher's limits (1e-9 deg of rounding allowed, as for
+    the azimuth): the one rule every builder, solve and lookup flags by."""
+    el = np.asarray(elevation_deg, float)
+    return (el >= limits[0] - 1e-9) & (el <= limits[1] + 1e-9)
 
 
 def azimuth_within(azimuth_deg: np.ndarray | float, limits: tuple[float, float]) -> np.ndarray:
@@ -290,9 +293,6 @@ def azimuth_within(azimuth_deg: np.ndarray | float, limits: tuple[float, float])
     span = float(np.mod(hi - lo, 360.0))
     return np.mod(az - lo, 360.0) <= span + 1e-9
 
-
-def _within_azimuth(azimuth_deg: float, limits: tuple[float, float]) -> bool:
-    return bool(azimuth_within(azimuth_deg, limits))
 
 
 def mirrored_row(half: TableRow) -> TableRow:

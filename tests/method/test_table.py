@@ -9,6 +9,7 @@ import pytest
 
 from app.errors import InputError
 from app.method import CompensationTable
+from app.method.table import elevation_within
 
 
 def test_lookup_at_grid_points_returns_the_grid(exact_table) -> None:
@@ -125,3 +126,9 @@ def test_a_table_with_a_failed_point_is_saved_and_read_back(exact_table) -> None
     back = CompensationTable.from_json(text).rows[0]
     assert np.isnan(back.residual_gamma_p_deg[3]) and back.status[3] == STATUS_FAILED
     assert np.array_equal(back.residual_gamma_p_deg[:3], residual[:3])
+
+
+def test_one_rule_for_the_launchers_elevation_limits() -> None:
+    inside = elevation_within(np.array([70.0 - 5e-10, 75.0, 85.0 + 5e-10]), (70.0, 85.0))
+    outside = elevation_within(np.array([70.0 - 1e-6, 85.0 + 1e-6]), (70.0, 85.0))
+    assert inside.all() and not outside.any()
