@@ -24,6 +24,7 @@ from fastapi.staticfiles import StaticFiles
 from sqlalchemy import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
+from app import __version__
 from app.api.errors import install_error_handlers
 from app.api.launch_log import LaunchLogWriter
 from app.api.routes import ROUTERS
@@ -130,7 +131,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         finally:
             stop_state(state)
 
-    app = FastAPI(title="windcomp", version="0.1.0", lifespan=lifespan, docs_url=None, redoc_url=None,
+    app = FastAPI(title="windcomp", version=__version__, lifespan=lifespan, docs_url=None, redoc_url=None,
                   description="Wind compensation for launching unguided rockets: vehicles, soundings, "
                               "compensation tables, jobs and the launch log. Send "
                               "`Authorization: Bearer <token>`; roles viewer < operator < engineer < admin.")

@@ -38,7 +38,6 @@ from app.db.repositories import compensations
 
 log = logging.getLogger("windcomp")
 
-_Item = tuple[dict[str, Any], "Future[CompensationRecord]"]
 _CHECKPOINT: Any = object()  # a queue item: checkpoint the write-ahead log
 
 #: entries written on the event loop between two checkpoints (about 7 kB each)
@@ -75,7 +74,8 @@ class LaunchLogWriter:
         self._pending: list[tuple[dict[str, Any], asyncio.Future[CompensationRecord]]] = []
         self.quick_batches = 0  # transactions written on the event loop (for tests and curiosity)
         self._max_batch = max_batch
-        self._queue: queue.SimpleQueue[Any] = queue.SimpleQueue()  # _Item, _CHECKPOINT or None (stop)
+        # (entry, future), _CHECKPOINT, or None to stop
+        self._queue: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._since_checkpoint = 0
         self._checkpoint_queued = False
         self.checkpoints = 0

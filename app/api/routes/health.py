@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
+from app import __version__
 from app.api.deps import StateDep, ViewerDep
 from app.api.schemas import DatabaseHealth, HealthPublic, MePublic
 from app.db.migrate import current_revision
@@ -24,7 +25,7 @@ def health(state: StateDep) -> HealthPublic:
     pool = state.runner.executor.health() | {"recovers_jobs": state.leader.held}
     launch_log = state.launch_log.health()
     ok = database.status == "ok" and pool.get("status") == "ok" and launch_log["status"] == "ok"
-    return HealthPublic(status="ok" if ok else "degraded", version="0.1.0", database=database,
+    return HealthPublic(status="ok" if ok else "degraded", version=__version__, database=database,
                         worker_pool=pool, launch_log=launch_log)
 
 

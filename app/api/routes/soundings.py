@@ -8,7 +8,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Query, Request, Response, status
 from starlette.datastructures import UploadFile
 
-from app.api.deps import OperatorDep, SessionDep, StateDep, ViewerDep
+from app.api.deps import OperatorDep, SessionDep, ViewerDep
 from app.api.schemas import IdPath, OffsetQuery, SoundingCreate, SoundingPublic, SoundingSummary
 from app.db.models import SoundingRecord
 from app.db.repositories import soundings
@@ -122,8 +122,7 @@ def get_sounding(sounding_id: IdPath, _viewer: ViewerDep, session: SessionDep) -
 
 @router.get("/{sounding_id}/original", response_class=Response,
             responses={200: {"content": {"application/octet-stream": {}}}})
-def get_sounding_original(sounding_id: IdPath, _viewer: ViewerDep, session: SessionDep,
-                          _state: StateDep) -> Response:
+def get_sounding_original(sounding_id: IdPath, _viewer: ViewerDep, session: SessionDep) -> Response:
     """The file exactly as it was uploaded."""
     row = soundings.get(session, sounding_id, with_original=True)
     safe = json.dumps(row.filename)[1:-1].replace('"', "")

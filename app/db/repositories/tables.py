@@ -32,16 +32,13 @@ def find_by_key(session: Session, request_key: str) -> TableRecord | None:
     return session.scalars(select(TableRecord).where(TableRecord.request_key == request_key)).first()
 
 
-def get(session: Session, table_id: int, *,
-        with_data: bool = True) -> tuple[TableRecord, VehicleVersion, int]:
+def get(session: Session, table_id: int) -> tuple[TableRecord, VehicleVersion, int]:
     """The table, the vehicle version it was built for and the newest version of that vehicle."""
     newest = _newest_version_subquery()
     stmt = (select(TableRecord, VehicleVersion, newest.c.top)
             .join(VehicleVersion, TableRecord.vehicle_version_id == VehicleVersion.id)
             .join(newest, newest.c.name == VehicleVersion.name)
             .where(TableRecord.id == table_id))
-    if not with_data:
-        stmt = stmt.options(defer(TableRecord.data))
     row = session.execute(stmt).first()
     if row is None:
         raise NotFoundError("table", table_id)
